@@ -1,0 +1,1 @@
+//! Calibration: logistic regression (IRLS), logistic GLMM (Laplace), gap-distribution maximum likelihood.

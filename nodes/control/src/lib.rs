@@ -1,0 +1,1 @@
+//! IDM and MPC (Clarabel) controllers (pure logic of the controller node).

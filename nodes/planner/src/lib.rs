@@ -1,0 +1,1 @@
+//! Merge FSM and lane-change decisions (pure logic of the planner node).

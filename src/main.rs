@@ -1,0 +1,36 @@
+//! `riskmerge`: the command-line tool of the riskmerge suite.
+//!
+//! Each subcommand lives in its own module under `src/cmd/`; this file only parses the
+//! command line, sets up logging and turns errors into exit codes.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cmd;
+
+/// Risk-based freeway merging and lane changing: models, experiments, calibration and bags.
+#[derive(Parser)]
+#[command(name = "riskmerge", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    // Subcommands are added here, one variant per module of `cmd`.
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("info")).init();
+    let cli = Cli::parse();
+    let result: anyhow::Result<()> = match cli.cmd {};
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("riskmerge: error: {e:#}");
+            ExitCode::from(cmd::exit_code(&e))
+        }
+    }
+}
