@@ -1,1 +1,15 @@
-//! Vehicle models shared by the simulator and the controllers: IDM, kinematic bicycle, footprints.
+//! Vehicle models shared by the traffic simulator and the AV's controllers.
+//!
+//! - [`idm`]: the Intelligent Driver Model (METHOD.md §5, Eq. 3-12/3-13) and a ballistic
+//!   integrator that never drives a speed below zero.
+//! - [`bicycle`]: the kinematic bicycle model (METHOD.md §6, Kong et al. 2015) with RK4
+//!   integration.
+//! - [`footprint`]: vehicle footprints as oriented rectangles and their overlap test
+//!   (collision detection, METHOD.md §9).
+//!
+//! Everything here is pure and deterministic: no clocks, no randomness, no I/O.
+#![warn(missing_docs)]
+
+pub mod bicycle;
+pub mod footprint;
+pub mod idm;
