@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The project's whole test suite: formatting, lints, every Rust test of the workspace, and
+# the Python cross-checks (rosbags, mcap, cyclonedds, scipy, statsmodels) in .venv.
+# Usage: tests/run.sh            (from anywhere; needs cargo and python3)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+export CARGO_TERM_COLOR=never
+
+step() { printf '\n=== %s\n' "$*"; }
+
+step "python venv (.venv)"
+bash tests/python/setup-venv.sh
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy -D warnings"
+cargo clippy --workspace --all-targets --quiet -- -D warnings
+
+step "cargo build (all binaries, used by the Python tests)"
+cargo build --workspace --bins --examples --quiet
+
+step "cargo test"
+cargo test --workspace --quiet 2>&1 | tee target/cargo-test.log
+grep -q '^test result: ' target/cargo-test.log || { echo "cargo test ran no test" >&2; exit 1; }
+
+step "pytest tests/python"
+RISKMERGE_BIN_DIR="${CARGO_TARGET_DIR:-$root/target}/debug" \
+  .venv/bin/python -m pytest -q tests/python
