@@ -1,0 +1,7 @@
+//! On-ramp merging: the strategies' decision rules and the FSM that applies them.
+
+pub mod fsm;
+pub mod strategy;
+
+pub use fsm::MergeFsm;
+pub use strategy::{gap_rule, risk_rule};
