@@ -1,1 +1,54 @@
-//! Freeway traffic simulator with on-ramp merge (pure logic of the sim_bridge node).
+//! Freeway traffic simulator for the riskmerge experiments (the pure logic of the
+//! `sim_bridge` node).
+//!
+//! The problem: the AV's merge and lane-change strategies must be evaluated against
+//! human-driven traffic that behaves plausibly — heterogeneous IDM car following, MOBIL
+//! lane changes, ramp drivers merging by gap acceptance, freeway drivers who sometimes
+//! yield — at the demands of METHOD.md §10, while the AV itself is driven from outside
+//! (its command integrated through the kinematic bicycle of `riskmerge_dynamics`).
+//! Everything is deterministic for a seed: no wall clock, one ChaCha stream per source.
+//!
+//! - [`road`]: geometry and the lane convention (lane 0 = merge lane, 1..=3 freeway).
+//! - [`ScenarioConfig`]: every parameter and its default; [`Sim::new`] validates it.
+//! - [`Sim`]: `new(&cfg, seed)` runs the warm-up and inserts the AV; [`Sim::step`] takes an
+//!   [`EgoCommand`] and returns a [`StepOutcome`]; queries give ground truth
+//!   ([`Sim::vehicles`], [`Sim::leader`], [`Sim::follower`], [`Sim::leaders`]),
+//!   [`Sim::accepted_gaps`], [`Sim::detector_counts`], [`Sim::inflow_stats`].
+#![warn(missing_docs)]
+
+mod collision;
+pub mod config;
+mod detector;
+mod driver;
+mod ego;
+mod error;
+mod index;
+mod inflow;
+mod lateral;
+mod longitudinal;
+mod merging;
+mod mobil;
+mod outcome;
+mod params;
+mod queries;
+pub mod road;
+mod sim;
+#[cfg(test)]
+mod testutil;
+mod validate;
+mod vehicle;
+mod world;
+
+pub use collision::Collision;
+pub use config::{Condition, ScenarioConfig, ScenarioKind, demand_veh_h_per_lane};
+pub use detector::DetectorReading;
+pub use ego::{EgoMission, EgoState};
+pub use error::ConfigError;
+pub use inflow::InflowStats;
+pub use merging::AcceptedGap;
+pub use outcome::{EgoCommand, StepOutcome};
+pub use params::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+pub use queries::{LeaderLink, Neighbor};
+pub use road::{LaneGeometry, MergeGeometry, OffRoad, Road};
+pub use sim::Sim;
+pub use vehicle::{EGO_ID, Origin, VehicleId, VehicleSnapshot};

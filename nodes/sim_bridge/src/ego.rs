@@ -1,0 +1,198 @@
+//! The AV: its state as seen from outside, and its insertion after the warm-up.
+//!
+//! Merge: the AV appears on the ramp (lane 0) at `ego.merge_start_x` with speed
+//! `ego.merge_initial_speed`. Lane change: it appears in lane `ego.lane_change_lane` at
+//! `ego.lane_change_start_x`, at `ego.slow_vehicle_speed`, `ego.slow_vehicle_gap` behind a
+//! slower human vehicle that is placed with it (desired speed = that speed, never changes
+//! lanes, never yields); the AV's target is the leftmost lane. To make room, human
+//! vehicles in the AV's lane from `clear_behind` behind the AV to `clear_ahead` ahead of
+//! the AV (or of the slower vehicle), and any vehicle touching the AV's footprint, are
+//! removed at the insertion instant. Behind a queue the AV's initial speed is capped so
+//! that it can stop behind the nearest vehicle ahead at its IDM comfortable deceleration:
+//! `v ≤ v_lead + √(2·b·(gap − s0))`.
+
+use riskmerge_dynamics::bicycle::BicycleState;
+use serde::{Deserialize, Serialize};
+
+use crate::config::ScenarioKind;
+use crate::driver::Driver;
+use crate::road::LEFTMOST_LANE;
+use crate::sim::{EgoRuntime, Sim};
+use crate::vehicle::{Control, EGO_ID, Origin, Vehicle, VehicleId};
+
+/// The AV's state after the last step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EgoState {
+    /// Centre x (m).
+    pub x: f64,
+    /// Centre y (m).
+    pub y: f64,
+    /// Heading ψ (rad).
+    pub heading: f64,
+    /// Speed (m/s).
+    pub speed: f64,
+    /// Acceleration applied over the last step (m/s², after clamping).
+    pub accel: f64,
+    /// Steering angle applied over the last step (rad, after clamping).
+    pub steer: f64,
+    /// Lane containing the centre.
+    pub lane: Option<u8>,
+    /// Length (m).
+    pub length: f64,
+    /// Width (m).
+    pub width: f64,
+    /// The bicycle model's state (x, y, ψ, v).
+    pub bicycle: BicycleState,
+}
+
+/// Where the AV starts and which lane it should end in.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EgoMission {
+    /// Lane the AV starts in.
+    pub start_lane: u8,
+    /// Lane the AV must reach (1 for merging, the leftmost lane for the lane change).
+    pub target_lane: u8,
+    /// Id of the slower vehicle placed ahead of the AV (lane change).
+    pub slow_vehicle: Option<VehicleId>,
+}
+
+impl Sim {
+    /// Place the AV (and, for the lane change, the slower vehicle).
+    pub(crate) fn insert_ego(&mut self) {
+        let e = self.cfg.ego.clone();
+        let len = e.bicycle.length;
+        let (lane, x, speed) = match self.cfg.kind {
+            ScenarioKind::Merge => (0, e.merge_start_x, e.merge_initial_speed),
+            ScenarioKind::LaneChange => (
+                e.lane_change_lane,
+                e.lane_change_start_x,
+                e.slow_vehicle_speed,
+            ),
+        };
+        let slow = (self.cfg.kind == ScenarioKind::LaneChange).then(|| {
+            let mut d = Driver::sample(&self.cfg, &mut self.placement_rng);
+            d.idm.v0 = e.slow_vehicle_speed;
+            d.keeps_lane = true;
+            d.yields = false;
+            let xs = x + len / 2.0 + e.slow_vehicle_gap + d.length / 2.0;
+            (d, xs)
+        });
+        let lo = x - len / 2.0 - e.clear_behind;
+        let hi = match &slow {
+            Some((d, xs)) => xs + d.length / 2.0 + e.clear_ahead,
+            None => x + len / 2.0 + e.clear_ahead,
+        };
+        let y = self.road.center_y(lane);
+        let state = BicycleState {
+            x,
+            y,
+            psi: 0.0,
+            v: speed,
+        };
+        let ego = Vehicle {
+            id: EGO_ID,
+            control: Control::Ego,
+            origin: Origin::Placed,
+            x,
+            y,
+            heading: 0.0,
+            v: speed,
+            a: 0.0,
+            length: len,
+            width: e.bicycle.width,
+            lane,
+            lane_change: None,
+            last_lane_change_end: f64::NEG_INFINITY,
+            zone_entry: None,
+        };
+        let ego_fp = ego.footprint();
+        let keep: Vec<bool> = self
+            .vehicles
+            .iter()
+            .enumerate()
+            .map(|(slot, v)| {
+                let (hx, _) = v.half_extents();
+                let in_window = self.index.is_in(slot, lane) && v.x + hx > lo && v.x - hx < hi;
+                !(in_window || v.footprint().overlaps(&ego_fp))
+            })
+            .collect();
+        // Arriving behind a queue (e.g. a congested ramp), the AV starts no faster than it
+        // can stop behind the nearest remaining vehicle ahead at its comfortable braking.
+        let ahead = self
+            .vehicles
+            .iter()
+            .enumerate()
+            .filter(|&(slot, v)| keep[slot] && self.index.is_in(slot, lane) && v.x > x)
+            .min_by(|a, b| a.1.x.total_cmp(&b.1.x))
+            .map(|(_, v)| (v.rear() - (x + len / 2.0), v.v));
+        let speed = match ahead {
+            Some((gap, v_lead)) => {
+                let room = (gap - e.idm.s0).max(0.0);
+                speed.min(v_lead + (2.0 * e.idm.b_comf * room).sqrt())
+            }
+            None => speed,
+        };
+        let state = BicycleState { v: speed, ..state };
+        let ego = Vehicle { v: speed, ..ego };
+        let mut it = keep.iter();
+        self.vehicles.retain(|_| it.next().copied().unwrap_or(true));
+        self.vehicles.push(ego);
+        if let Some((d, xs)) = slow {
+            let id = self.next_id;
+            self.next_id += 1;
+            self.vehicles.push(Vehicle {
+                id,
+                control: Control::Human(d),
+                origin: Origin::Placed,
+                x: xs,
+                y,
+                heading: 0.0,
+                v: e.slow_vehicle_speed,
+                a: 0.0,
+                length: d.length,
+                width: d.width,
+                lane,
+                lane_change: None,
+                last_lane_change_end: f64::NEG_INFINITY,
+                zone_entry: None,
+            });
+            self.slow_vehicle = Some(id);
+        }
+        self.ego = Some(EgoRuntime { state, steer: 0.0 });
+        self.rebuild_index();
+    }
+
+    /// The AV's state, if it has been inserted.
+    pub fn ego(&self) -> Option<EgoState> {
+        let rt = self.ego?;
+        let v = self.vehicles.iter().find(|v| v.is_ego())?;
+        Some(EgoState {
+            x: v.x,
+            y: v.y,
+            heading: v.heading,
+            speed: v.v,
+            accel: v.a,
+            steer: rt.steer,
+            lane: self.road.lane_by_y(v.y),
+            length: v.length,
+            width: v.width,
+            bicycle: rt.state,
+        })
+    }
+
+    /// The AV's start and target lanes.
+    pub fn mission(&self) -> EgoMission {
+        match self.cfg.kind {
+            ScenarioKind::Merge => EgoMission {
+                start_lane: 0,
+                target_lane: crate::road::MERGE_TARGET_LANE,
+                slow_vehicle: None,
+            },
+            ScenarioKind::LaneChange => EgoMission {
+                start_lane: self.cfg.ego.lane_change_lane,
+                target_lane: LEFTMOST_LANE,
+                slow_vehicle: self.slow_vehicle,
+            },
+        }
+    }
+}
