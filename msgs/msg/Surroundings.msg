@@ -1,0 +1,35 @@
+# The AV's own state and its neighbours, as perception estimated them from the raw sensors.
+# Vehicle roles follow METHOD.md "Names of the surrounding vehicles". Published on
+# /perception/surroundings.
+
+std_msgs/Header header
+
+# AV speed [m/s] and acceleration [m/s^2].
+float64 ego_speed_mps
+float64 ego_accel_mps2
+
+# Lane the AV is in: 0 is the rightmost lane (the merging lane where there is one),
+# increasing to the left. -1 when unknown (no lane marking detected).
+int32 lane_index
+
+# Lateral offset of the AV from its lane centreline [m], positive to the left.
+float64 cross_track_error_m
+
+# AV heading relative to the lane direction [rad], positive counter-clockwise.
+float64 heading_error_rad
+
+# Distance from the AV to the end of the merging lane [m]; valid only when
+# remaining_distance_valid is true (no merging lane ahead otherwise; the value is then 0).
+bool remaining_distance_valid
+float64 remaining_distance_m
+
+# Target lane, downstream of the AV (lane change: vehicle 3).
+PerceivedVehicle lead
+# Target lane, upstream of the AV (lane change: vehicle 1).
+PerceivedVehicle lag
+# Current lane, downstream (merge: front vehicle in the merge lane; lane change: vehicle 4).
+PerceivedVehicle front
+# Current lane, upstream.
+PerceivedVehicle following
+# Target lane, upstream of the lag vehicle (lane change: vehicle 2).
+PerceivedVehicle lag2

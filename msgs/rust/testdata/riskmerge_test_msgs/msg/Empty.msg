@@ -1,0 +1,1 @@
+# Test-only type without fields (rosidl gives it a uint8 placeholder member).

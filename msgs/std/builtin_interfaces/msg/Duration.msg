@@ -1,0 +1,8 @@
+# A signed duration.
+# Field list of ROS 2 Jazzy builtin_interfaces/msg/Duration.
+
+# Seconds, valid over all int32 values.
+int32 sec
+
+# Nanoseconds in [0, 1e9), added to sec.
+uint32 nanosec

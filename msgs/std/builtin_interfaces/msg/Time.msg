@@ -1,0 +1,8 @@
+# Time since the epoch (ROS time, or simulation time under /clock).
+# Field list of ROS 2 Jazzy builtin_interfaces/msg/Time.
+
+# Seconds, valid over all int32 values.
+int32 sec
+
+# Nanoseconds in [0, 1e9), added to sec.
+uint32 nanosec

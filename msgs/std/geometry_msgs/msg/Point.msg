@@ -1,0 +1,5 @@
+# Field list of ROS 2 Jazzy geometry_msgs/msg/Point.
+
+float64 x
+float64 y
+float64 z
