@@ -1,0 +1,349 @@
+//! Typed perception configuration; every default is in the [`Default`] impls here and
+//! `config/perception.param.yaml` mirrors them (a test checks it).
+//!
+//! The map and the sensor mounts repeat values of the simulator's road and of
+//! `config/sensors.param.yaml`: perception runs in its own process and knows the sensors only
+//! as a real stack knows them, from calibration. A test checks the defaults agree.
+
+use riskmerge_params::{Checker, NodeConfig, Range};
+use riskmerge_sensors::config::check_origin;
+use riskmerge_sensors::{GeoOrigin, Mount, SensorsConfig};
+use serde::{Deserialize, Serialize};
+
+/// The lane map (straight road along +x, lane k's centreline at `y = k · lane_width`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapConfig {
+    /// Lane width (m).
+    pub lane_width_m: f64,
+    /// Lowest lane index (0 with a merge lane, 1 without).
+    pub lowest_lane: u8,
+    /// Highest (leftmost) lane index.
+    pub highest_lane: u8,
+    /// x of the merge lane's end (lane `lowest_lane` = 0 ends there); absent without one.
+    pub merge_end_x_m: Option<f64>,
+}
+
+impl Default for MapConfig {
+    fn default() -> Self {
+        // riskmerge_sim defaults: 3.7 m lanes, merge lane 600 + 125 m.
+        MapConfig {
+            lane_width_m: 3.7,
+            lowest_lane: 0,
+            highest_lane: 3,
+            merge_end_x_m: Some(725.0),
+        }
+    }
+}
+
+/// One radar as perception knows it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RadarFrame {
+    /// `header.frame_id` of its messages.
+    pub frame_id: String,
+    /// Pose in the AV frame.
+    pub mount: Mount,
+    /// Its maximum range (m); tracks beyond 1.5× this + 5 m are rejected as absurd.
+    pub max_range_m: f64,
+}
+
+/// The four radars.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RadarFrames {
+    /// Front radar.
+    pub front: RadarFrame,
+    /// Rear radar.
+    pub rear: RadarFrame,
+    /// Left radar.
+    pub left: RadarFrame,
+    /// Right radar.
+    pub right: RadarFrame,
+}
+
+impl RadarFrames {
+    /// The radars in the order front, rear, left, right.
+    pub fn all(&self) -> [&RadarFrame; 4] {
+        [&self.front, &self.rear, &self.left, &self.right]
+    }
+}
+
+/// Frame ids and measurement noise of the AV's own sensors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EgoSensors {
+    /// Left camera frame id.
+    pub camera_left_frame_id: String,
+    /// Right camera frame id.
+    pub camera_right_frame_id: String,
+    /// GPS frame id.
+    pub gps_frame_id: String,
+    /// Odometry frame id.
+    pub odometry_frame_id: String,
+    /// Standard deviation of a camera's lateral offset (m).
+    pub camera_offset_sd_m: f64,
+    /// Standard deviation of the AV's heading estimate (rad); it rotates radar positions
+    /// into the road frame, so it is added to their variance (`(range · σ)²`).
+    pub heading_sd_rad: f64,
+    /// GPS horizontal standard deviation used when a fix has no usable covariance (m).
+    pub gps_sd_m: f64,
+    /// Odometry speed standard deviation (m/s).
+    pub odometry_speed_sd_mps: f64,
+}
+
+/// Filter tuning.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterConfig {
+    /// White-jerk spectral density of the AV's longitudinal model (m²/s⁵).
+    pub ego_jerk_psd: f64,
+    /// White-acceleration spectral density of the AV's lateral model (m²/s³).
+    pub ego_lateral_psd: f64,
+    /// White-jerk spectral density of a track's relative longitudinal model (m²/s⁵).
+    pub track_jerk_psd: f64,
+    /// White-acceleration spectral density of a track's relative lateral model (m²/s³).
+    pub track_lateral_psd: f64,
+    /// Standard deviation of a new track's relative acceleration (m/s²).
+    pub initial_accel_sd_mps2: f64,
+    /// Floor on a radar position standard deviation (m).
+    pub min_position_sd_m: f64,
+    /// Floor on a radar velocity standard deviation (m/s).
+    pub min_velocity_sd_mps: f64,
+}
+
+/// Track management.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackerConfig {
+    /// Association gate: squared Mahalanobis distance of the position innovation
+    /// (2 degrees of freedom; 13.8 ≈ 99.9 %).
+    pub gate_chi2: f64,
+    /// A track is dropped when unseen for longer than this (s).
+    pub max_unseen_s: f64,
+    /// Updates needed before a track is reported.
+    pub confirm_hits: u32,
+    /// Most tracks kept; beyond it the oldest-unseen are dropped.
+    pub max_tracks: usize,
+    /// Tracks closer than this along the road and laterally are merged (m).
+    pub merge_distance_m: f64,
+}
+
+/// Bad-input limits at the boundary.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InputLimits {
+    /// A radar message with more tracks than this is rejected whole.
+    pub max_tracks_per_message: usize,
+    /// Messages stamped more than this after `now` are rejected (s).
+    pub max_future_s: f64,
+    /// Messages stamped more than this before `now` are rejected (s).
+    pub max_age_s: f64,
+    /// Largest plausible speed or relative speed (m/s).
+    pub max_speed_mps: f64,
+    /// Most negative accepted odometry speed (m/s; noise around standstill).
+    pub min_speed_mps: f64,
+}
+
+/// The whole perception config.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PerceptionConfig {
+    /// Lane map.
+    pub map: MapConfig,
+    /// Geodetic anchor of the road frame (as the GPS's).
+    pub origin: GeoOrigin,
+    /// AV length (m).
+    pub ego_length_m: f64,
+    /// Radar mounts.
+    pub radars: RadarFrames,
+    /// The AV's own sensors.
+    pub ego_sensors: EgoSensors,
+    /// Filter tuning.
+    pub filter: FilterConfig,
+    /// Track management.
+    pub tracker: TrackerConfig,
+    /// Bad-input limits.
+    pub limits: InputLimits,
+}
+
+impl Default for PerceptionConfig {
+    fn default() -> Self {
+        let s = SensorsConfig::default();
+        let frame = |r: &riskmerge_sensors::RadarConfig| RadarFrame {
+            frame_id: r.frame_id.clone(),
+            mount: r.mount,
+            max_range_m: r.max_range_m,
+        };
+        PerceptionConfig {
+            map: MapConfig::default(),
+            origin: s.gps.origin,
+            ego_length_m: 5.0,
+            radars: RadarFrames {
+                front: frame(&s.radars.front),
+                rear: frame(&s.radars.rear),
+                left: frame(&s.radars.left),
+                right: frame(&s.radars.right),
+            },
+            ego_sensors: EgoSensors {
+                camera_left_frame_id: s.camera_left.frame_id.clone(),
+                camera_right_frame_id: s.camera_right.frame_id.clone(),
+                gps_frame_id: s.gps.frame_id.clone(),
+                odometry_frame_id: s.odometry.frame_id.clone(),
+                camera_offset_sd_m: s.camera_left.offset_sd_m,
+                heading_sd_rad: 0.004,
+                gps_sd_m: s.gps.horizontal_sd_m,
+                odometry_speed_sd_mps: s.odometry.speed_sd_mps,
+            },
+            filter: FilterConfig {
+                ego_jerk_psd: 1.0,
+                ego_lateral_psd: 0.5,
+                track_jerk_psd: 4.0,
+                track_lateral_psd: 1.0,
+                initial_accel_sd_mps2: 2.0,
+                min_position_sd_m: 0.1,
+                min_velocity_sd_mps: 0.05,
+            },
+            tracker: TrackerConfig {
+                gate_chi2: 13.8,
+                max_unseen_s: 0.5,
+                confirm_hits: 3,
+                max_tracks: 128,
+                merge_distance_m: 1.5,
+            },
+            limits: InputLimits {
+                max_tracks_per_message: 256,
+                max_future_s: 0.5,
+                max_age_s: 1.0,
+                max_speed_mps: 100.0,
+                min_speed_mps: -1.0,
+            },
+        }
+    }
+}
+
+fn non_empty(c: &mut Checker, key: &str, v: &str) {
+    c.rule(key, v, !v.is_empty(), "a non-empty frame id");
+}
+
+impl NodeConfig for PerceptionConfig {
+    const NODE_NAME: &'static str = "perception";
+
+    fn validate(&self, c: &mut Checker) {
+        c.group("map", |c| {
+            let m = &self.map;
+            c.range("lane_width_m", m.lane_width_m, Range::closed(2.0, 6.0));
+            c.rule(
+                "highest_lane",
+                m.highest_lane,
+                m.highest_lane >= m.lowest_lane && m.highest_lane <= 16,
+                "lowest_lane ..= 16",
+            );
+            if let Some(x) = m.merge_end_x_m {
+                c.range("merge_end_x_m", x, Range::closed(-1e5, 1e5));
+            }
+        });
+        c.group("origin", |c| check_origin(c, &self.origin));
+        c.range("ego_length_m", self.ego_length_m, Range::closed(1.0, 30.0));
+        c.group("radars", |c| {
+            for (name, r) in ["front", "rear", "left", "right"]
+                .iter()
+                .zip(self.radars.all())
+            {
+                c.group(name, |c| {
+                    non_empty(c, "frame_id", &r.frame_id);
+                    c.range("max_range_m", r.max_range_m, Range::closed(1.0, 1000.0));
+                    c.group("mount", |c| {
+                        c.range("x_m", r.mount.x_m, Range::closed(-50.0, 50.0));
+                        c.range("y_m", r.mount.y_m, Range::closed(-50.0, 50.0));
+                        c.range("yaw_rad", r.mount.yaw_rad, Range::closed(-7.0, 7.0));
+                    });
+                });
+            }
+        });
+        c.group("ego_sensors", |c| {
+            let e = &self.ego_sensors;
+            non_empty(c, "camera_left_frame_id", &e.camera_left_frame_id);
+            non_empty(c, "camera_right_frame_id", &e.camera_right_frame_id);
+            non_empty(c, "gps_frame_id", &e.gps_frame_id);
+            non_empty(c, "odometry_frame_id", &e.odometry_frame_id);
+            c.range(
+                "camera_offset_sd_m",
+                e.camera_offset_sd_m,
+                Range::closed(0.001, 5.0),
+            );
+            c.range("heading_sd_rad", e.heading_sd_rad, Range::closed(0.0, 0.5));
+            c.range("gps_sd_m", e.gps_sd_m, Range::closed(0.001, 100.0));
+            c.range(
+                "odometry_speed_sd_mps",
+                e.odometry_speed_sd_mps,
+                Range::closed(0.001, 10.0),
+            );
+        });
+        c.group("filter", |c| {
+            let f = &self.filter;
+            c.range("ego_jerk_psd", f.ego_jerk_psd, Range::closed(1e-4, 1e3));
+            c.range(
+                "ego_lateral_psd",
+                f.ego_lateral_psd,
+                Range::closed(1e-4, 1e3),
+            );
+            c.range("track_jerk_psd", f.track_jerk_psd, Range::closed(1e-4, 1e3));
+            c.range(
+                "track_lateral_psd",
+                f.track_lateral_psd,
+                Range::closed(1e-4, 1e3),
+            );
+            c.range(
+                "initial_accel_sd_mps2",
+                f.initial_accel_sd_mps2,
+                Range::closed(0.01, 20.0),
+            );
+            c.range(
+                "min_position_sd_m",
+                f.min_position_sd_m,
+                Range::closed(1e-3, 10.0),
+            );
+            c.range(
+                "min_velocity_sd_mps",
+                f.min_velocity_sd_mps,
+                Range::closed(1e-3, 10.0),
+            );
+        });
+        c.group("tracker", |c| {
+            let t = &self.tracker;
+            c.range("gate_chi2", t.gate_chi2, Range::closed(1.0, 1000.0));
+            c.range("max_unseen_s", t.max_unseen_s, Range::closed(0.01, 10.0));
+            c.rule(
+                "confirm_hits",
+                t.confirm_hits,
+                (1..=100).contains(&t.confirm_hits),
+                "1..=100",
+            );
+            c.range(
+                "merge_distance_m",
+                t.merge_distance_m,
+                Range::closed(0.0, 5.0),
+            );
+            c.rule(
+                "max_tracks",
+                t.max_tracks,
+                (1..=10_000).contains(&t.max_tracks),
+                "1..=10000",
+            );
+        });
+        c.group("limits", |c| {
+            let l = &self.limits;
+            c.rule(
+                "max_tracks_per_message",
+                l.max_tracks_per_message,
+                (1..=100_000).contains(&l.max_tracks_per_message),
+                "1..=100000",
+            );
+            c.range("max_future_s", l.max_future_s, Range::closed(0.0, 60.0));
+            c.range("max_age_s", l.max_age_s, Range::closed(0.01, 60.0));
+            c.range("max_speed_mps", l.max_speed_mps, Range::closed(1.0, 1000.0));
+            c.range("min_speed_mps", l.min_speed_mps, Range::closed(-100.0, 0.0));
+        });
+    }
+}

@@ -1,0 +1,3 @@
+//! Configuration errors (the first range violation of a config).
+
+pub use riskmerge_sensors::ConfigError;

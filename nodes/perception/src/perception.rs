@@ -1,0 +1,361 @@
+//! The perception stage: raw sensor messages in, `riskmerge_msgs/Surroundings` out.
+
+use riskmerge_msgs::radar_msgs::msg::RadarTracks;
+use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
+use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
+use riskmerge_msgs::std_msgs::msg::Header;
+use riskmerge_sensors::LocalFrame;
+use riskmerge_sensors::time::to_ros_time;
+
+use crate::checks::{self, Fail};
+use crate::config::PerceptionConfig;
+use crate::ego::{EgoEstimate, EgoEstimator};
+use crate::error::ConfigError;
+use crate::inputs::PerceptionInputs;
+use crate::intake;
+use crate::rejections::{Reason, Rejections};
+use crate::roles::{self, EgoView, Roles};
+use crate::tracker::{Detection, Tracker};
+
+/// Frame id of the output.
+pub const OUTPUT_FRAME_ID: &str = "base_link";
+
+/// Index of each known sensor stream in `last_stamp`.
+const CAM_L: usize = 0;
+const CAM_R: usize = 1;
+const GPS: usize = 2;
+const ODOM: usize = 3;
+const RADAR0: usize = 4;
+
+#[derive(Debug, Clone, Copy)]
+enum EgoMeas {
+    Gps { x: f64, y: f64, var: f64 },
+    Odometry { speed: f64 },
+    Camera { offset: f64, heading: f64 },
+}
+
+/// Perception of one AV.
+#[derive(Debug, Clone)]
+pub struct Perception {
+    cfg: PerceptionConfig,
+    frame: LocalFrame,
+    ego: EgoEstimator,
+    tracker: Tracker,
+    last_stamp: [f64; RADAR0 + 4],
+    last_now: Option<f64>,
+    last_output: Surroundings,
+    rejections: Rejections,
+}
+
+impl Perception {
+    /// Perception with `cfg` (validated).
+    pub fn new(cfg: PerceptionConfig) -> Result<Perception, ConfigError> {
+        riskmerge_sensors::first_violation(&cfg)?;
+        Ok(Perception {
+            frame: LocalFrame::new(&cfg.origin),
+            ego: EgoEstimator::new(&cfg.filter, &cfg.map, cfg.ego_sensors.camera_offset_sd_m),
+            tracker: Tracker::new(&cfg.tracker, &cfg.filter),
+            last_stamp: [f64::NEG_INFINITY; RADAR0 + 4],
+            last_now: None,
+            last_output: Surroundings {
+                lane_index: -1,
+                ..Surroundings::default()
+            },
+            rejections: Rejections::default(),
+            cfg,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PerceptionConfig {
+        &self.cfg
+    }
+
+    /// Rejected-input counters (for `/diagnostics`) and the last step's details.
+    pub fn rejections(&self) -> &Rejections {
+        &self.rejections
+    }
+
+    /// Number of live radar tracks.
+    pub fn track_count(&self) -> usize {
+        self.tracker.len()
+    }
+
+    /// The confirmed tracks predicted to `now` (AV-centred road frame), for diagnostics.
+    pub fn tracks(&self, now: f64) -> Vec<crate::tracker::TrackEstimate> {
+        self.tracker.confirmed(now)
+    }
+
+    /// The AV's estimate at `now` (road frame), for tests and diagnostics.
+    pub fn ego_estimate(&self, now: f64) -> EgoEstimate {
+        self.ego.at(now)
+    }
+
+    /// One perception cycle at `now` (s, the clock of the message stamps). Never panics;
+    /// every output value is finite. With a non-finite or decreasing `now` the inputs are
+    /// ignored and the previous output is returned.
+    pub fn step(&mut self, inputs: &PerceptionInputs, now: f64) -> Surroundings {
+        self.rejections.start_step();
+        if !now.is_finite() || self.last_now.is_some_and(|l| now < l) {
+            self.rejections.add(Reason::BadClock, || {
+                format!("now = {now}, previous {:?}", self.last_now)
+            });
+            return self.last_output.clone();
+        }
+        self.last_now = Some(now);
+        let mut ego_meas = self.collect_ego(inputs, now);
+        ego_meas.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let var_odo = self.cfg.ego_sensors.odometry_speed_sd_mps.powi(2);
+        for (t, m) in ego_meas {
+            match m {
+                EgoMeas::Gps { x, y, var } => self.ego.gps(t, x, y, var),
+                EgoMeas::Odometry { speed } => self.ego.odometry(t, speed, var_odo),
+                EgoMeas::Camera { offset, heading } => self.ego.camera(t, offset, heading),
+            }
+        }
+        let mut radar: Vec<(f64, usize, &RadarTracks)> = Vec::new();
+        for msg in &inputs.radars {
+            if let Some((t, k)) = self.accept_radar(msg, now) {
+                radar.push((t, k, msg));
+            }
+        }
+        radar.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for (t, k, msg) in radar {
+            let dets = self.detections(t, k, msg);
+            self.tracker.process(t, &dets);
+        }
+        self.tracker.prune(now);
+        let out = self.output(inputs, now);
+        self.last_output = out.clone();
+        out
+    }
+
+    /// Check the common header of a message of stream `k`; on success its stamp (s).
+    fn accept_header(&mut self, k: usize, header: &Header, now: f64, what: &str) -> Option<f64> {
+        match checks::stamp(&header.stamp, now, &self.cfg.limits) {
+            Err((r, d)) => {
+                self.rejections.add(r, || format!("{what}: {d}"));
+                None
+            }
+            Ok(t) if t <= self.last_stamp[k] => {
+                let last = self.last_stamp[k];
+                self.rejections.add(Reason::StampNotIncreasing, || {
+                    format!("{what}: stamp {t:.6} s ≤ previous {last:.6} s")
+                });
+                None
+            }
+            Ok(t) => {
+                self.last_stamp[k] = t;
+                Some(t)
+            }
+        }
+    }
+
+    fn frame_index(
+        &mut self,
+        frame_id: &str,
+        candidates: &[(usize, &str)],
+        what: &str,
+    ) -> Option<usize> {
+        if frame_id.is_empty() {
+            self.rejections
+                .add(Reason::EmptyFrameId, || format!("{what}: empty frame_id"));
+            return None;
+        }
+        let found = candidates
+            .iter()
+            .find(|(_, f)| *f == frame_id)
+            .map(|(k, _)| *k);
+        if found.is_none() {
+            self.rejections.add(Reason::UnknownFrameId, || {
+                format!("{what}: frame_id `{frame_id}`")
+            });
+        }
+        found
+    }
+
+    fn reject(&mut self, what: &str, fail: Fail) {
+        self.rejections
+            .add(fail.0, || format!("{what}: {}", fail.1));
+    }
+
+    fn collect_ego(&mut self, inputs: &PerceptionInputs, now: f64) -> Vec<(f64, EgoMeas)> {
+        let es = self.cfg.ego_sensors.clone();
+        let mut out = Vec::new();
+        let cams = [
+            (CAM_L, es.camera_left_frame_id.as_str()),
+            (CAM_R, es.camera_right_frame_id.as_str()),
+        ];
+        for m in &inputs.cameras {
+            let Some(k) = self.frame_index(&m.header.frame_id, &cams, "camera") else {
+                continue;
+            };
+            if let Err(f) = checks::camera(m) {
+                self.reject(&m.header.frame_id, f);
+                continue;
+            }
+            let Some(t) = self.accept_header(k, &m.header, now, &m.header.frame_id) else {
+                continue;
+            };
+            if m.detected {
+                out.push((
+                    t,
+                    EgoMeas::Camera {
+                        offset: m.lateral_offset_m,
+                        heading: m.heading_rad,
+                    },
+                ));
+            }
+        }
+        for f in &inputs.gps {
+            let Some(k) = self.frame_index(
+                &f.header.frame_id,
+                &[(GPS, es.gps_frame_id.as_str())],
+                "gps",
+            ) else {
+                continue;
+            };
+            let meas = checks::gps(f).and_then(|()| self.gps_position(f));
+            match meas {
+                Err(fail) => self.reject("gps", fail),
+                Ok(m) => {
+                    if let Some(t) = self.accept_header(k, &f.header, now, "gps") {
+                        out.push((t, m));
+                    }
+                }
+            }
+        }
+        for o in &inputs.odometry {
+            let Some(k) = self.frame_index(
+                &o.header.frame_id,
+                &[(ODOM, es.odometry_frame_id.as_str())],
+                "odometry",
+            ) else {
+                continue;
+            };
+            if let Err(f) = checks::odometry(o, &self.cfg.limits) {
+                self.reject("odometry", f);
+                continue;
+            }
+            if let Some(t) = self.accept_header(k, &o.header, now, "odometry") {
+                out.push((
+                    t,
+                    EgoMeas::Odometry {
+                        speed: o.twist.linear.x,
+                    },
+                ));
+            }
+        }
+        out
+    }
+
+    /// A fix in the road frame, with its horizontal variance.
+    fn gps_position(&self, f: &NavSatFix) -> Result<EgoMeas, Fail> {
+        let (x, y, var) = intake::gps_position(&self.frame, self.cfg.ego_sensors.gps_sd_m, f)?;
+        Ok(EgoMeas::Gps { x, y, var })
+    }
+
+    fn accept_radar(&mut self, msg: &RadarTracks, now: f64) -> Option<(f64, usize)> {
+        let frames: Vec<(usize, String)> = self
+            .cfg
+            .radars
+            .all()
+            .iter()
+            .enumerate()
+            .map(|(i, r)| (RADAR0 + i, r.frame_id.clone()))
+            .collect();
+        let cands: Vec<(usize, &str)> = frames.iter().map(|(k, f)| (*k, f.as_str())).collect();
+        let k = self.frame_index(&msg.header.frame_id, &cands, "radar")?;
+        let max = self.cfg.limits.max_tracks_per_message;
+        if msg.tracks.len() > max {
+            let n = msg.tracks.len();
+            self.rejections.add(Reason::TooManyTracks, || {
+                format!("{}: {n} tracks > {max}", msg.header.frame_id)
+            });
+            return None;
+        }
+        let t = self.accept_header(k, &msg.header, now, &msg.header.frame_id)?;
+        Some((t, k - RADAR0))
+    }
+
+    /// The valid tracks of a radar message in the AV-centred road frame.
+    fn detections(&mut self, t: f64, radar: usize, msg: &RadarTracks) -> Vec<Detection> {
+        let psi = self.ego.at(t).heading;
+        let (dets, fails) = intake::radar_detections(&self.cfg, radar, psi, msg);
+        for (what, fail) in fails {
+            self.reject(&what, fail);
+        }
+        dets
+    }
+
+    fn output(&self, inputs: &PerceptionInputs, now: f64) -> Surroundings {
+        let e = self.ego.at(now);
+        let map = &self.cfg.map;
+        let mut out = Surroundings {
+            header: Header {
+                stamp: to_ros_time(now),
+                frame_id: OUTPUT_FRAME_ID.to_owned(),
+            },
+            ego_speed_mps: finite_or_zero(e.speed),
+            ego_accel_mps2: finite_or_zero(e.accel),
+            lane_index: -1,
+            heading_error_rad: finite_or_zero(e.heading),
+            ..Surroundings::default()
+        };
+        let Some(y) = e.y.filter(|y| y.is_finite()) else {
+            return out;
+        };
+        let Some(lane) = roles::lane_of(map, y) else {
+            return out;
+        };
+        out.lane_index = i32::from(lane);
+        out.cross_track_error_m = y - f64::from(lane) * map.lane_width_m;
+        // From the front bumper; valid in the merge lane while its end is ahead.
+        if let (Some(end), Some(x), 0) = (map.merge_end_x_m, e.x, lane)
+            && map.lowest_lane == 0
+            && x.is_finite()
+            && x + self.cfg.ego_length_m / 2.0 <= end
+        {
+            out.remaining_distance_valid = true;
+            out.remaining_distance_m = end - (x + self.cfg.ego_length_m / 2.0);
+        }
+        let view = EgoView {
+            y,
+            lane,
+            speed_along: out.ego_speed_mps * out.heading_error_rad.cos(),
+            accel: out.ego_accel_mps2,
+            heading: out.heading_error_rad,
+            length: self.cfg.ego_length_m,
+        };
+        let target = inputs
+            .target_lane
+            .filter(|&k| k >= map.lowest_lane && k <= map.highest_lane)
+            .or_else(|| roles::default_target(map, lane));
+        let Roles {
+            lead,
+            lag,
+            lag2,
+            front,
+            following,
+        } = roles::assign(map, &self.tracker.confirmed(now), &view, target);
+        out.lead = sane(lead);
+        out.lag = sane(lag);
+        out.lag2 = sane(lag2);
+        out.front = sane(front);
+        out.following = sane(following);
+        out
+    }
+}
+
+fn finite_or_zero(v: f64) -> f64 {
+    if v.is_finite() { v } else { 0.0 }
+}
+
+/// A role with any non-finite field is reported absent (cannot happen with finite tracks).
+fn sane(v: PerceivedVehicle) -> PerceivedVehicle {
+    let p = &v.relative_position;
+    let ok = [v.gap_m, v.speed_mps, v.accel_mps2, p.x, p.y, p.z]
+        .iter()
+        .all(|x| x.is_finite());
+    if ok { v } else { PerceivedVehicle::default() }
+}
