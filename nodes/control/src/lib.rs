@@ -1,1 +1,36 @@
-//! IDM and MPC (Clarabel) controllers (pure logic of the controller node).
+//! IDM and MPC (Clarabel) controllers: the pure logic of the controller node.
+//!
+//! The problem (METHOD §5, §6): command the AV's longitudinal acceleration and steering
+//! angle on a straight freeway.
+//!
+//! - **Longitudinal**: the Intelligent Driver Model ([`idm`]) against the front vehicle and,
+//!   in a lane that ends (the merge lane), against a virtual standstill vehicle at the lane
+//!   end, so that an AV that never merges stops just before the end. The output is clamped to
+//!   `[−max_decel, a_max]` and is finite for every input.
+//! - **Lateral**: a model predictive controller ([`mpc`]) on the kinematic bicycle model,
+//!   horizon 50 × 0.02 s, cost Σ w1(y−y_ref)² + w2(Δψ)² + w3(Δδ)² (1/10/10), |δ| ≤ 0.25 rad.
+//!   Each control step linearises the model about the predicted trajectory and solves the QP
+//!   (SQP iterations if needed). The QP is solved exactly by a Riccati recursion when the
+//!   steering bound turns out inactive (then that solution is the constrained optimum), and by
+//!   Clarabel on the sparse formulation otherwise.
+//!
+//! **Lane keeping uses the same MPC at every step** (y_ref = own lane centerline), as METHOD §6
+//! says: with the bound inactive in lane keeping the exact path costs microseconds, so a lighter
+//! controller would save nothing, and one controller means no switching transient between
+//! lane keeping and the start of a merge or lane change.
+//!
+//! Nothing here knows about ROS or clocks: each controller is a struct with `step(&input) ->
+//! output`; solver outcomes are statuses, never errors.
+#![warn(missing_docs)]
+
+pub mod config;
+pub mod controller;
+pub mod idm;
+pub mod metrics;
+pub mod mpc;
+
+pub use config::{ConfigError, ControllerConfig, IdmConfig, MpcConfig, VehicleConfig};
+pub use controller::{ControlInput, ControlOutput, Controller};
+pub use idm::{IdmController, IdmInput, IdmLimit, IdmOutput, IdmStatus};
+pub use mpc::{LateralMpc, MpcInput, MpcOutput, MpcStats, MpcStatus};
+pub use riskmerge_dynamics::idm::Leader;

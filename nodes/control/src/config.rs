@@ -1,0 +1,279 @@
+//! Typed configuration of the controller node (`config/controller.param.yaml`,
+//! `controller: ros__parameters: {vehicle, idm, mpc}`), with METHOD §5/§6 defaults.
+
+use riskmerge_dynamics::bicycle::BicycleParams;
+use riskmerge_dynamics::idm::IdmParams;
+use riskmerge_params::{Checker, NodeConfig};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A configuration value outside its allowed range.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ConfigError {
+    /// `field` = `value` violates `expected`.
+    #[error("controller config: {field} = {value} is invalid (expected {expected})")]
+    OutOfRange {
+        /// Dotted parameter name, e.g. `mpc.dt`.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The allowed range, in words.
+        expected: &'static str,
+    },
+}
+
+fn check(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<(), ConfigError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(ConfigError::OutOfRange {
+            field,
+            value,
+            expected,
+        })
+    }
+}
+
+/// The controlled vehicle's geometry: the dynamics crate's [`BicycleParams`] (METHOD §6
+/// **\[choice\]** defaults l_f = l_r = 1.4 m, 5 m × 2 m).
+pub type VehicleConfig = BicycleParams;
+
+/// IDM controller parameters (METHOD §5) and output limits.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IdmConfig {
+    /// Desired speed v0 (m/s): the 105 km/h limit.
+    pub v0: f64,
+    /// Minimum gap s0 (m).
+    pub s0: f64,
+    /// Time headway T (s).
+    pub time_headway: f64,
+    /// Maximum acceleration a (m/s²); also the upper output clamp.
+    pub a_max: f64,
+    /// Comfortable deceleration b (m/s², positive).
+    pub b_comf: f64,
+    /// Acceleration exponent δ.
+    pub delta: f64,
+    /// Physical braking limit (m/s², positive): the lower output clamp.
+    pub max_decel: f64,
+    /// Deceleration commanded when an input is non-finite (m/s², positive).
+    pub invalid_input_decel: f64,
+    /// Where the AV stops before the end of a lane that ends (m): the virtual standstill
+    /// vehicle is placed so that IDM's standstill gap s0 ends this far before the lane end.
+    pub lane_end_stop_margin: f64,
+}
+
+impl Default for IdmConfig {
+    fn default() -> Self {
+        let p = IdmParams::default();
+        Self {
+            v0: p.v0,
+            s0: p.s0,
+            time_headway: p.time_headway,
+            a_max: p.a_max,
+            b_comf: p.b_comf,
+            delta: p.delta,
+            max_decel: 8.0,
+            invalid_input_decel: p.b_comf,
+            lane_end_stop_margin: 0.5,
+        }
+    }
+}
+
+impl IdmConfig {
+    /// The IDM model parameters.
+    pub fn params(&self) -> IdmParams {
+        IdmParams {
+            v0: self.v0,
+            s0: self.s0,
+            time_headway: self.time_headway,
+            a_max: self.a_max,
+            b_comf: self.b_comf,
+            delta: self.delta,
+        }
+    }
+}
+
+/// Lateral MPC parameters (METHOD §6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MpcConfig {
+    /// Horizon length N (steps).
+    pub horizon_steps: usize,
+    /// Step length (s).
+    pub dt: f64,
+    /// w1, cross-track error weight.
+    pub w_cross_track: f64,
+    /// w2, heading change weight.
+    pub w_heading_rate: f64,
+    /// w3, steering change weight.
+    pub w_steering_rate: f64,
+    /// Steering bound |δ| ≤ max_steering (rad).
+    pub max_steering: f64,
+    /// SQP iterations (re-linearisations) per control step, at least 1.
+    pub max_sqp_iterations: u32,
+    /// SQP convergence: max |Δu| between iterations (rad).
+    pub sqp_tolerance: f64,
+    /// Clarabel gap and feasibility tolerance (absolute and relative).
+    pub solver_tolerance: f64,
+    /// Clarabel iteration limit.
+    pub solver_max_iterations: u32,
+    /// Linearise about the previous solution shifted by one step (true) or about holding the
+    /// previous steering (false).
+    pub warm_start: bool,
+}
+
+impl Default for MpcConfig {
+    fn default() -> Self {
+        Self {
+            horizon_steps: 50,
+            dt: 0.02,
+            w_cross_track: 1.0,
+            w_heading_rate: 10.0,
+            w_steering_rate: 10.0,
+            max_steering: 0.25,
+            max_sqp_iterations: 2,
+            sqp_tolerance: 1e-4,
+            solver_tolerance: 1e-6,
+            solver_max_iterations: 50,
+            warm_start: true,
+        }
+    }
+}
+
+/// The whole controller configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ControllerConfig {
+    /// Vehicle geometry.
+    pub vehicle: VehicleConfig,
+    /// Longitudinal controller.
+    pub idm: IdmConfig,
+    /// Lateral controller.
+    pub mpc: MpcConfig,
+}
+
+/// Checks every field of the vehicle geometry.
+pub fn validate_vehicle(v: &VehicleConfig) -> Result<(), ConfigError> {
+    check("vehicle.lf", v.lf, v.lf > 0.0, "> 0 m")?;
+    check("vehicle.lr", v.lr, v.lr > 0.0, "> 0 m")?;
+    check("vehicle.length", v.length, v.length > 0.0, "> 0 m")?;
+    check("vehicle.width", v.width, v.width > 0.0, "> 0 m")
+}
+
+impl IdmConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check("idm.v0", self.v0, self.v0 > 0.0, "> 0 m/s")?;
+        check("idm.s0", self.s0, self.s0 >= 0.0, ">= 0 m")?;
+        check(
+            "idm.time_headway",
+            self.time_headway,
+            self.time_headway >= 0.0,
+            ">= 0 s",
+        )?;
+        check("idm.a_max", self.a_max, self.a_max > 0.0, "> 0 m/s²")?;
+        check("idm.b_comf", self.b_comf, self.b_comf > 0.0, "> 0 m/s²")?;
+        check("idm.delta", self.delta, self.delta > 0.0, "> 0")?;
+        check(
+            "idm.max_decel",
+            self.max_decel,
+            self.max_decel >= self.b_comf,
+            ">= idm.b_comf",
+        )?;
+        let d = self.invalid_input_decel;
+        check(
+            "idm.invalid_input_decel",
+            d,
+            d > 0.0 && d <= self.max_decel,
+            "in (0, idm.max_decel]",
+        )?;
+        let m = self.lane_end_stop_margin;
+        check(
+            "idm.lane_end_stop_margin",
+            m,
+            (0.0..=self.s0).contains(&m),
+            "in [0, idm.s0]",
+        )
+    }
+}
+
+impl MpcConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let n = self.horizon_steps as f64;
+        check(
+            "mpc.horizon_steps",
+            n,
+            (1.0..=1000.0).contains(&n),
+            "in [1, 1000]",
+        )?;
+        check(
+            "mpc.dt",
+            self.dt,
+            self.dt > 0.0 && self.dt <= 1.0,
+            "in (0, 1] s",
+        )?;
+        check(
+            "mpc.w_cross_track",
+            self.w_cross_track,
+            self.w_cross_track >= 0.0,
+            ">= 0",
+        )?;
+        check(
+            "mpc.w_heading_rate",
+            self.w_heading_rate,
+            self.w_heading_rate >= 0.0,
+            ">= 0",
+        )?;
+        check(
+            "mpc.w_steering_rate",
+            self.w_steering_rate,
+            self.w_steering_rate > 0.0,
+            "> 0",
+        )?;
+        let s = self.max_steering;
+        check("mpc.max_steering", s, s > 0.0 && s < 1.5, "in (0, 1.5) rad")?;
+        let it = f64::from(self.max_sqp_iterations);
+        check("mpc.max_sqp_iterations", it, it >= 1.0, ">= 1")?;
+        check(
+            "mpc.sqp_tolerance",
+            self.sqp_tolerance,
+            self.sqp_tolerance > 0.0,
+            "> 0 rad",
+        )?;
+        let t = self.solver_tolerance;
+        check("mpc.solver_tolerance", t, t > 0.0 && t < 1.0, "in (0, 1)")?;
+        let mi = f64::from(self.solver_max_iterations);
+        check("mpc.solver_max_iterations", mi, mi >= 1.0, ">= 1")
+    }
+}
+
+impl ControllerConfig {
+    /// Checks every section.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        validate_vehicle(&self.vehicle)?;
+        self.idm.validate()?;
+        self.mpc.validate()
+    }
+}
+
+impl NodeConfig for ControllerConfig {
+    const NODE_NAME: &'static str = "controller";
+
+    fn validate(&self, check: &mut Checker) {
+        if let Err(ConfigError::OutOfRange {
+            field,
+            value,
+            expected,
+        }) = ControllerConfig::validate(self)
+        {
+            check.rule(field, value, false, expected);
+        }
+    }
+}
