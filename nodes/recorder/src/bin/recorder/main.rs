@@ -1,0 +1,132 @@
+//! `recorder`: records every topic of the suite (or those its parameters list) into an MCAP
+//! bag, as raw CDR, until SIGINT/SIGTERM; then finishes the bag and logs per-topic counts.
+//!
+//! Usage: `recorder [--ros-args --params-file config/recorder.param.yaml -p name:=value ...]`
+//!
+//! Topics are found by polling the DDS graph (`discovery_period_s`); each is subscribed with
+//! the QoS that matches all its publishers. Log time is the receive wall time (with
+//! `use_sim_time`, the last `/clock` time received; 0 before the first); publish time is the
+//! sample's DDS source timestamp (the log time when absent). The recorder's own `/rosout`
+//! writer is not in the graph it sees, so its own log is not recorded.
+//!
+//! Stdout: the bag path on start (`bag: PATH`), and at the end one JSON line
+//! `{"bag": PATH, "counts": {"/topic": n, ...}}`. Exit status: 0 after a clean stop, 1 on a
+//! run-time failure, 2 on bad parameters or environment.
+
+mod session;
+
+use std::io::Write;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use riskmerge_recorder::metadata::metadata_yaml;
+use riskmerge_recorder::naming::{bag_name, output_paths};
+use riskmerge_recorder::{BagWriter, OutputForm, RecorderConfig};
+use riskmerge_ros::setup_node;
+use session::{Session, wall_ns};
+
+fn main() -> ExitCode {
+    let mut setup = match setup_node("recorder", "/", std::env::args().skip(1)) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("recorder: {e}");
+            return ExitCode::from(e.exit_code());
+        }
+    };
+    if let Some(extra) = setup.args.first() {
+        eprintln!("recorder: unexpected argument `{extra}` (parameters go after --ros-args)");
+        return ExitCode::from(2);
+    }
+    let fqn = setup.node.fully_qualified_name();
+    let config = match setup
+        .ros_args
+        .params_for(&fqn, "recorder", "family")
+        .and_then(RecorderConfig::from_sets)
+    {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("recorder: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match run(&mut setup, config) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            log::error!("{e}");
+            eprintln!("recorder: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(), String> {
+    let name = if config.bag_name.is_empty() {
+        bag_name(wall_ns() / 1_000_000_000)
+    } else {
+        config.bag_name.clone()
+    };
+    let (root, file) = output_paths(&config.output_dir(), &name, config.form);
+    if let Some(parent) = file.parent() {
+        std::fs::create_dir_all(parent).map_err(|e| format!("{}: {e}", parent.display()))?;
+    }
+    // Never overwrite a bag: an existing file, or a directory holding anything else.
+    let occupied = match config.form {
+        OutputForm::File => file.exists(),
+        OutputForm::Directory => std::fs::read_dir(&root).is_ok_and(|mut it| it.next().is_some()),
+    };
+    if occupied {
+        return Err(format!("{}: a bag of that name exists", root.display()));
+    }
+    let writer = BagWriter::create(&file, config.writer_options()).map_err(|e| e.to_string())?;
+    println!("bag: {}", root.display());
+    let _ = std::io::stdout().flush();
+    log::info!("recording into {}", file.display());
+
+    let discovery = Duration::from_secs_f64(config.discovery_period_s);
+    let idle = Duration::from_millis(u64::try_from(config.poll_period_ms).unwrap_or(2));
+    let form = config.form;
+    let mut session = Session::new(config, writer);
+    let shutdown = setup.shutdown.clone();
+    let mut next_discovery = Instant::now();
+    while !shutdown.is_requested() {
+        if Instant::now() >= next_discovery {
+            session
+                .discover(&mut setup.node)
+                .map_err(|e| e.to_string())?;
+            next_discovery = Instant::now() + discovery;
+        }
+        let n = session.drain().map_err(|e| e.to_string())?;
+        if n == 0 {
+            shutdown.wait_timeout(idle);
+        }
+    }
+    // Samples that arrived while stopping.
+    std::thread::sleep(Duration::from_millis(50));
+    session.drain().map_err(|e| e.to_string())?;
+    let counts = session.counts();
+    let summary = session.finish().map_err(|e| e.to_string())?;
+    if form == OutputForm::Directory {
+        let file_name = file
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let yaml = root.join(riskmerge_recorder::bag::METADATA_FILE);
+        std::fs::write(&yaml, metadata_yaml(&summary, &file_name))
+            .map_err(|e| format!("{}: {e}", yaml.display()))?;
+    }
+    let mut json = serde_json::Map::new();
+    for (topic, n) in &counts {
+        log::info!("recorded {n} message(s) on {topic}");
+        json.insert(topic.clone(), serde_json::Value::from(*n));
+    }
+    log::info!(
+        "bag {} finished: {} message(s) on {} topic(s)",
+        root.display(),
+        summary.message_count(),
+        counts.len()
+    );
+    let line = serde_json::json!({"bag": root.display().to_string(), "counts": json});
+    println!("{line}");
+    let _ = std::io::stdout().flush();
+    Ok(())
+}

@@ -1,0 +1,274 @@
+//! `riskmerge bag`: inspect, replay, export and repair MCAP bags (bare `.mcap` files or
+//! rosbag2 directories), e.g. those the `recorder` node writes.
+//!
+//! - `bag info BAG [--json]`: topics, types, counts, start/end, duration; on a file cut short
+//!   (`kill -9`) it reads every complete chunk and says the file is truncated.
+//! - `bag play BAG [--rate R] [--topics T ...] [--loop] [--clock] [--delay S]`: republishes the
+//!   recorded CDR bytes over DDS with the recorded timing and each topic's recorded QoS.
+//! - `bag rerisk BAG [--config FILE] [--tolerance T]`: the risk stage re-run offline on the
+//!   perception topic, compared with the recorded `MergeRisk` (see [`rerisk`]).
+//! - `bag export BAG --topic T --csv [-o FILE]`: one topic, decoded and flattened to columns.
+//! - `bag recover BAG [-o OUT]`: rewrites a truncated file as a finished one (a directory in
+//!   place, with a new `metadata.yaml`).
+
+mod play;
+mod rerisk;
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use riskmerge_recorder::naming::utc_text;
+use riskmerge_recorder::{BagError, BagForm, BagInfo};
+
+use super::UsageError;
+
+/// Arguments of `riskmerge bag`.
+#[derive(Debug, Args)]
+pub struct BagArgs {
+    #[command(subcommand)]
+    cmd: BagCmd,
+}
+
+#[derive(Debug, Subcommand)]
+enum BagCmd {
+    /// Topics, types, counts, duration and start/end of a bag (file or directory).
+    Info {
+        /// The bag: a .mcap file or a bag directory.
+        bag: PathBuf,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Republish a bag over DDS with its recorded timing and QoS.
+    Play(play::PlayArgs),
+    /// Re-run the risk stage on the perception topic; print where it differs from the
+    /// recorded MergeRisk.
+    Rerisk(rerisk::ReriskArgs),
+    /// Export one topic as CSV (decoded with the riskmerge_msgs types).
+    Export {
+        /// The bag.
+        bag: PathBuf,
+        /// Topic to export.
+        #[arg(long)]
+        topic: String,
+        /// CSV output (the only format).
+        #[arg(long)]
+        csv: bool,
+        /// Output file (default: stdout).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+    /// Rewrite a truncated bag (kill -9) into a finished one with summary and indexes.
+    Recover {
+        /// The bag.
+        bag: PathBuf,
+        /// Output file for a bare .mcap (default: NAME.recovered.mcap beside it).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+/// Writes `text` and a newline to stdout; a closed pipe (`| head`) is not an error.
+fn print_out(text: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{text}").and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
+/// Bag errors the user can fix (wrong path, not a bag) exit with 2.
+fn classify(e: BagError) -> anyhow::Error {
+    match e {
+        BagError::NotABag { .. } | BagError::Io { .. } | BagError::UnknownType { .. } => {
+            anyhow::Error::new(UsageError(e.to_string()))
+        }
+        other => anyhow::Error::new(other),
+    }
+}
+
+/// Runs `riskmerge bag ...`.
+pub fn run(args: BagArgs) -> anyhow::Result<()> {
+    match args.cmd {
+        BagCmd::Info { bag, json } => {
+            let info = riskmerge_recorder::info(&bag).map_err(classify)?;
+            let text = if json {
+                info_json(&info).to_string()
+            } else {
+                info_text(&info)
+            };
+            print_out(&text)
+        }
+        BagCmd::Play(a) => play::run(a),
+        BagCmd::Rerisk(a) => rerisk::run(a),
+        BagCmd::Export {
+            bag,
+            topic,
+            csv,
+            output,
+        } => {
+            if !csv {
+                return Err(UsageError("bag export: give --csv (the only format)".into()).into());
+            }
+            let report = match &output {
+                Some(p) => {
+                    let f = std::fs::File::create(p)
+                        .with_context(|| format!("cannot create {}", p.display()))?;
+                    riskmerge_recorder::export::export_csv(&bag, &topic, std::io::BufWriter::new(f))
+                }
+                None => {
+                    riskmerge_recorder::export::export_csv(&bag, &topic, std::io::stdout().lock())
+                }
+            }
+            .map_err(classify)?;
+            log::info!(
+                "exported {} row(s), {} column(s) of {topic}",
+                report.rows,
+                report.columns
+            );
+            Ok(())
+        }
+        BagCmd::Recover { bag, output } => {
+            let done = riskmerge_recorder::recover(&bag, output.as_deref()).map_err(classify)?;
+            let mut out = std::io::stdout().lock();
+            for r in done {
+                let state = match (&r.stopped, r.was_finished) {
+                    (Some(why), _) => format!("truncated ({why})"),
+                    (None, true) => "finished".to_owned(),
+                    (None, false) => "truncated (no Data End record)".to_owned(),
+                };
+                writeln!(
+                    out,
+                    "{} [{state}] -> {}: {} message(s) on {} topic(s)",
+                    r.input.display(),
+                    r.output.display(),
+                    r.summary.message_count(),
+                    r.summary.topics.len()
+                )?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn status(info: &BagInfo) -> String {
+    if info.finished() {
+        if info.scans.iter().all(|s| s.has_footer) {
+            return "finished".to_owned();
+        }
+        return "data complete, summary missing; `riskmerge bag recover` rewrites it".to_owned();
+    }
+    let why: Vec<String> = info
+        .scans
+        .iter()
+        .filter(|s| !s.finished)
+        .map(|s| {
+            format!(
+                "{}: {}",
+                s.path.display(),
+                s.stopped
+                    .as_deref()
+                    .unwrap_or("ends before its Data End record")
+            )
+        })
+        .collect();
+    format!(
+        "truncated ({}); `riskmerge bag recover` rewrites it",
+        why.join("; ")
+    )
+}
+
+fn qos_text(t: &riskmerge_recorder::TopicInfo) -> String {
+    if let Some(e) = &t.qos_error {
+        return format!("qos unreadable: {e}");
+    }
+    match t.summary.offers.first() {
+        None => "no qos recorded".to_owned(),
+        Some(q) => format!(
+            "{} publisher(s), {}, {}",
+            t.summary.offers.len(),
+            if q.reliable {
+                "reliable"
+            } else {
+                "best effort"
+            },
+            if q.transient_local {
+                "transient local"
+            } else {
+                "volatile"
+            }
+        ),
+    }
+}
+
+fn info_text(info: &BagInfo) -> String {
+    let s = &info.summary;
+    let form = match info.files.form {
+        BagForm::File => "file".to_owned(),
+        BagForm::Directory => format!("directory, {} file(s)", info.files.files.len()),
+    };
+    let mut out = format!(
+        "bag:       {} ({form})\nstatus:    {}\nstart:     {} UTC ({} ns)\nend:       {} UTC ({} ns)\nduration:  {:.3} s\nmessages:  {}\ntopics:    {}\n",
+        info.files.root.display(),
+        status(info),
+        utc_text(s.start_ns),
+        s.start_ns,
+        utc_text(s.end_ns),
+        s.end_ns,
+        s.duration_ns() as f64 * 1e-9,
+        s.message_count(),
+        s.topics.len()
+    );
+    let w = s.topics.iter().map(|t| t.topic.len()).max().unwrap_or(0);
+    let tw = s
+        .topics
+        .iter()
+        .map(|t| t.type_name.len())
+        .max()
+        .unwrap_or(0);
+    for t in &info.topics {
+        out.push_str(&format!(
+            "  {:w$}  {:tw$}  {:>8} msgs  [{}]\n",
+            t.summary.topic,
+            t.summary.type_name,
+            t.summary.count,
+            qos_text(t)
+        ));
+    }
+    out.trim_end().to_owned()
+}
+
+fn info_json(info: &BagInfo) -> serde_json::Value {
+    let s = &info.summary;
+    let topics: Vec<serde_json::Value> = info
+        .topics
+        .iter()
+        .map(|t| {
+            serde_json::json!({
+                "topic": t.summary.topic,
+                "type": t.summary.type_name,
+                "type_hash": t.summary.type_hash,
+                "count": t.summary.count,
+                "encoding": t.message_encoding,
+                "publishers": t.summary.offers.len(),
+                "reliable": t.summary.offers.first().map(|q| q.reliable),
+                "transient_local": t.summary.offers.first().map(|q| q.transient_local),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "bag": info.files.root.display().to_string(),
+        "form": match info.files.form { BagForm::File => "file", BagForm::Directory => "directory" },
+        "files": info.files.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
+        "finished": info.finished(),
+        "has_footer": info.scans.iter().all(|s| s.has_footer),
+        "status": status(info),
+        "start_ns": s.start_ns,
+        "end_ns": s.end_ns,
+        "duration_ns": s.duration_ns(),
+        "message_count": s.message_count(),
+        "topics": topics,
+    })
+}
