@@ -1,0 +1,37 @@
+<?xml version="1.0"?>
+<!--
+  One freeway merge with the riskmerge node suite, for users with ROS 2 (`ros2 launch`):
+
+    ros2 launch launch-scripts/merge.launch.xml bin_dir:=$PWD/target/debug root:=$PWD \
+        condition:=congested strategy:=risk seed:=3 clock_mode:=lockstep
+
+  The nodes are cargo binaries, not a ROS package, so `<node pkg=... exec=...>` cannot find
+  them: each is an `<executable cmd="...">` with its path under `bin_dir` (build them first with
+  `cargo build -p riskmerge_nodes`). sim_bridge prints the run summary and exits at the
+  end of the scenario; `on_exit="shutdown"` then stops every other process, as merge.sh does.
+  With riskmerge_msgs built in the workspace, `ros2 topic echo /risk/merge` shows the posteriors.
+-->
+<launch>
+  <arg name="root" default="."/>
+  <arg name="bin_dir" default="$(var root)/target/debug"/>
+  <arg name="scenario" default="merge"/>
+  <arg name="condition" default="near-congested"/>
+  <arg name="strategy" default="risk"/>
+  <arg name="seed" default="1"/>
+  <arg name="sensor_seed" default="1"/>
+  <arg name="clock_mode" default="lockstep"/>
+  <arg name="perception" default="ground-truth"/>
+  <let name="cfg" value="$(var root)/config"/>
+  <let name="suite" value="--ros-args --params-file $(var cfg)/suite.param.yaml -p suite.scenario:=$(var scenario) -p suite.condition:=$(var condition) -p suite.strategy:=$(var strategy) -p suite.seed:=$(var seed) -p suite.sensor_seed:=$(var sensor_seed) -p suite.clock_mode:=$(var clock_mode) -p suite.perception:=$(var perception) --params-file $(var cfg)/sim_bridge.param.yaml"/>
+
+  <executable name="risk_assessment" output="screen"
+      cmd="$(var bin_dir)/risk_assessment $(var suite) --params-file $(var cfg)/risk_assessment.param.yaml"/>
+  <executable name="planner" output="screen"
+      cmd="$(var bin_dir)/planner $(var suite) --params-file $(var cfg)/planner.param.yaml"/>
+  <executable name="controller" output="screen"
+      cmd="$(var bin_dir)/controller $(var suite) --params-file $(var cfg)/controller.param.yaml"/>
+  <executable name="recorder" output="screen"
+      cmd="$(var bin_dir)/recorder --ros-args --params-file $(var cfg)/recorder.param.yaml -p use_sim_time:=true"/>
+  <executable name="sim_bridge" output="screen" on_exit="shutdown"
+      cmd="$(var bin_dir)/sim_bridge $(var suite) --params-file $(var cfg)/risk_assessment.param.yaml --params-file $(var cfg)/planner.param.yaml --params-file $(var cfg)/controller.param.yaml"/>
+</launch>

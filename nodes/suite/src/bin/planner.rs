@@ -1,0 +1,196 @@
+//! `planner`: `/perception/surroundings` + `/risk/merge` -> `/planner/state`,
+//! `/planner/events` (`ManeuverEvent`) and, in the lane-change scenario, `/risk/lane_change`,
+//! with `riskmerge_planner::stage::PlannerStage` (the in-process runner's code).
+//!
+//! The scenario, strategy and mission lanes come from the shared `suite.*` parameters
+//! (`riskmerge_experiment::run::planner_config`, as in the runner). Lockstep: the cycle of
+//! stamp t_k runs once both inputs stamped t_k are there (if the risk of t_k does not come
+//! within half of `suite.step_timeout_s`, e.g. the risk node rejected that input, the cycle runs without
+//! it, as the runner does). Real time: every new `Surroundings` runs a cycle with the newest
+//! risk; the stage's own freshness bounds make it fail safe on stale inputs. Within a cycle
+//! the events are written before the state (sim_bridge relies on it).
+
+use std::time::{Duration, Instant};
+
+use riskmerge_control::ControllerConfig;
+use riskmerge_experiment::RunSpec;
+use riskmerge_experiment::run::planner_config;
+use riskmerge_msgs::riskmerge_msgs::msg::{
+    LaneChangeRisk, ManeuverEvent, MergeRisk, PlannerState, Surroundings,
+};
+use riskmerge_nodes::lockstep::{Join, Progress, Seen, stamp_ns};
+use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
+use riskmerge_nodes::suite_params::{ClockMode, generated_defaults, load, load_embedded};
+use riskmerge_nodes::topics;
+use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
+use riskmerge_planner::PlannerConfig;
+use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+use riskmerge_planner::stage::{PlannerStage, StageConfig, StageOutput};
+use riskmerge_ros::{RosPublisher, setup_node};
+use riskmerge_sim::{EgoMission, ScenarioConfig};
+
+struct Outputs {
+    state: RosPublisher<PlannerState>,
+    events: RosPublisher<ManeuverEvent>,
+    lane_change: RosPublisher<LaneChangeRisk>,
+}
+
+impl Outputs {
+    fn publish(&self, o: &StageOutput, with_events: bool) -> Result<(), Fail> {
+        if with_events {
+            for e in &o.events {
+                self.events.publish(e.clone())?;
+            }
+        }
+        if let Some(l) = &o.lane_change_risk {
+            self.lane_change.publish(l.clone())?;
+        }
+        self.state.publish(o.state.clone())?;
+        Ok(())
+    }
+}
+
+/// The fail-safe reason of the last cycle, if it ran fail-safe.
+fn last_fail_safe(p: &Progress<StageOutput>) -> Option<String> {
+    match p.last_stamp().map(|k| p.seen(k)) {
+        Some(Seen::Repeat(o)) => o.output.fail_safe.clone(),
+        _ => None,
+    }
+}
+
+fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
+    let loaded = load::<PlannerConfig>(
+        &ns.node,
+        &ns.ros_args,
+        (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
+    )?;
+    let suite = loaded.suite.clone();
+    let sim_defaults = (
+        riskmerge_sim::DEFAULT_PARAM_FILE,
+        riskmerge_sim::DEFAULT_PARAM_FILE_NAME,
+    );
+    let mut sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
+    sim.kind = suite.scenario;
+    let controller_text = generated_defaults::<ControllerConfig>()?;
+    let controller = load_embedded::<ControllerConfig>(
+        &ns.ros_args,
+        (&controller_text, "<ControllerConfig::default()>"),
+    )?;
+    let (start_lane, target_lane) = suite.mission_lanes(&sim);
+    let mission = EgoMission {
+        start_lane,
+        target_lane,
+        slow_vehicle: None,
+    };
+    let spec = RunSpec {
+        kind: suite.scenario,
+        condition: suite.condition,
+        strategy: suite.strategy,
+        seed: suite.seed,
+    };
+    let cfg =
+        planner_config(&spec, &loaded.config, &mission).map_err(|e| Fail(2, e.to_string()))?;
+    let stage_cfg = StageConfig {
+        ego_length_m: controller.vehicle.length,
+        neighbour_length_m: riskmerge_experiment::ExperimentConfig::default().neighbour_length_m,
+        scenario_label: suite.label(),
+        seed: suite.seed,
+    };
+    let mut stage = PlannerStage::new(cfg, stage_cfg)
+        .map_err(|e| Fail(2, format!("planner configuration: {e}")))?;
+    let node = &mut ns.node;
+    let surroundings =
+        node.subscription::<Surroundings>(topics::SURROUNDINGS, topics::pipeline())?;
+    let risk = node.subscription::<MergeRisk>(topics::MERGE_RISK, topics::pipeline())?;
+    let out = Outputs {
+        events: node.publisher(topics::PLANNER_EVENTS, topics::events())?,
+        lane_change: node.publisher(topics::LANE_CHANGE_RISK, topics::pipeline())?,
+        state: node.publisher(topics::PLANNER_STATE, topics::pipeline())?,
+    };
+    let mut rt = Runtime::new(node, loaded.use_sim_time)?;
+    let mut ticker = Ticker::new(Duration::from_millis(20));
+    let mut join: Join<Surroundings, MergeRisk> = Join::default();
+    let mut progress: Progress<StageOutput> = Progress::default();
+    let mut waiting_since: Option<(i64, Instant)> = None;
+    log::info!(
+        "{} ready: {} {} strategy {} ({:?})",
+        node.fully_qualified_name(),
+        riskmerge_experiment::spec::scenario_name(suite.scenario),
+        suite.condition.name(),
+        suite.strategy.name(),
+        suite.clock_mode
+    );
+    loop {
+        match wait_two(&surroundings, &risk, &mut ticker, &ns.shutdown) {
+            Woke::Shutdown => break,
+            Woke::Tick => {}
+            Woke::First(Err(e)) | Woke::Second(Err(e)) => rt.read_error(&e),
+            Woke::First(Ok((s, _))) => {
+                let k = stamp_ns(&s.header.stamp);
+                match progress.seen(k) {
+                    Seen::Old => rt.old_input(surroundings.topic()),
+                    Seen::Repeat(o) => {
+                        rt.counters.repeats += 1;
+                        out.publish(o, false)?;
+                    }
+                    Seen::Fresh => {
+                        join.push_primary(k, s);
+                        if waiting_since.is_none_or(|(w, _)| w != k) {
+                            waiting_since = Some((k, Instant::now()));
+                        }
+                    }
+                }
+            }
+            Woke::Second(Ok((r, _))) => join.push_secondary(stamp_ns(&r.header.stamp), r),
+        }
+        // Cycles ready to run.
+        loop {
+            let ready = match suite.clock_mode {
+                ClockMode::Lockstep => match join.next_matched() {
+                    Some((k, s, r)) => Some((k, s, Some(r))),
+                    None => {
+                        // The risk of t_k is not coming (rejected input): run without it.
+                        let overdue = waiting_since.is_some_and(|(_, t)| {
+                            t.elapsed().as_secs_f64() > 0.5 * suite.step_timeout_s
+                        });
+                        if overdue {
+                            join.next_latest().map(|(k, s, _)| (k, s, None))
+                        } else {
+                            None
+                        }
+                    }
+                },
+                ClockMode::Realtime => join
+                    .next_latest()
+                    .map(|(k, s, r)| (k, s, r.map(|(_, r)| r))),
+            };
+            let Some((k, s, r)) = ready else { break };
+            if !matches!(progress.seen(k), Seen::Fresh) {
+                continue;
+            }
+            let o = stage.step(Some(&s), r.as_ref(), &s.header.stamp);
+            rt.counters.processed += 1;
+            if o.output.fail_safe.is_some() {
+                rt.counters.fail_safe += 1;
+            }
+            out.publish(&o, true)?;
+            progress.done(k, o);
+            waiting_since = None;
+        }
+        let fail_safe = last_fail_safe(&progress);
+        rt.report(fail_safe.as_deref())?;
+    }
+    rt.flush()?;
+    log::info!("stopping after {} cycles", rt.counters.processed);
+    Ok(())
+}
+
+fn main() -> std::process::ExitCode {
+    match setup_node("planner", "/", std::env::args().skip(1)) {
+        Ok(ns) => exit_with("planner", run(ns)),
+        Err(e) => {
+            eprintln!("planner: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}

@@ -1,0 +1,197 @@
+//! The publishers of one simulation step and the messages they write.
+
+use riskmerge_experiment::PerceptionKind;
+use riskmerge_experiment::source::{GroundTruth, PerceptionSource};
+use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::radar_msgs::msg::RadarTracks;
+use riskmerge_msgs::riskmerge_msgs::msg::{
+    LaneMarking, ManeuverEvent, Surroundings, TrafficState, VehicleState,
+};
+use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
+use riskmerge_msgs::std_msgs::msg::Header;
+use riskmerge_nodes::runtime::Fail;
+use riskmerge_nodes::suite_params::SuiteParams;
+use riskmerge_nodes::topics;
+use riskmerge_risk::stage::sec_to_stamp;
+use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
+use riskmerge_sensors::SensorSuite;
+use riskmerge_sim::Sim;
+
+use crate::Setup;
+
+/// Publishers of one step's messages.
+pub struct Outputs {
+    pub clock: ClockPublisher,
+    pub truth: RosPublisher<TrafficState>,
+    pub events: RosPublisher<ManeuverEvent>,
+    pub surroundings: Option<RosPublisher<Surroundings>>,
+    pub sensors: Option<SensorOutputs>,
+}
+
+pub struct SensorOutputs {
+    pub suite: SensorSuite,
+    pub left: RosPublisher<LaneMarking>,
+    pub right: RosPublisher<LaneMarking>,
+    pub radars: Vec<(String, RosPublisher<RadarTracks>)>,
+    pub gps: RosPublisher<NavSatFix>,
+    pub odometry: RosPublisher<TwistStamped>,
+}
+
+/// What step k published (kept for resends).
+#[derive(Default)]
+pub struct StepMessages {
+    pub truth: TrafficState,
+    pub surroundings: Option<Surroundings>,
+    pub cameras: Vec<(bool, LaneMarking)>,
+    pub radars: Vec<RadarTracks>,
+    pub gps: Option<NavSatFix>,
+    pub odometry: Option<TwistStamped>,
+}
+
+fn traffic_state(sim: &Sim, step: u64, header: &Header) -> TrafficState {
+    let vehicles = sim
+        .vehicles()
+        .iter()
+        .map(|v| VehicleState {
+            id: v.id,
+            x_m: v.x,
+            y_m: v.y,
+            heading_rad: v.heading,
+            speed_mps: v.speed,
+            accel_mps2: v.accel,
+            lane: v.lane.map_or(-1, i32::from),
+            length_m: v.length,
+            width_m: v.width,
+            is_av: v.is_av,
+        })
+        .collect();
+    TrafficState {
+        header: header.clone(),
+        step,
+        vehicles,
+    }
+}
+
+impl Outputs {
+    pub fn new(node: &mut NodeHandle, setup: &Setup) -> Result<Self, Fail> {
+        let q = topics::pipeline;
+        let sensors = match setup.suite.perception {
+            PerceptionKind::GroundTruth => None,
+            PerceptionKind::Sensors => {
+                let suite = SensorSuite::new(&setup.sensors, setup.suite.sensor_seed)
+                    .map_err(|e| Fail(2, format!("sensors configuration: {e}")))?;
+                let mut radars = Vec::new();
+                for (cfg, topic) in setup.sensors.radars.all().iter().zip(topics::RADARS) {
+                    radars.push((cfg.frame_id.clone(), node.publisher(topic, q())?));
+                }
+                Some(SensorOutputs {
+                    suite,
+                    left: node.publisher(topics::CAMERA_LEFT, q())?,
+                    right: node.publisher(topics::CAMERA_RIGHT, q())?,
+                    radars,
+                    gps: node.publisher(topics::GPS, q())?,
+                    odometry: node.publisher(topics::ODOMETRY, q())?,
+                })
+            }
+        };
+        let surroundings = match setup.suite.perception {
+            PerceptionKind::GroundTruth => Some(node.publisher(topics::SURROUNDINGS, q())?),
+            PerceptionKind::Sensors => None,
+        };
+        Ok(Outputs {
+            clock: ClockPublisher::new(node)?,
+            truth: node.publisher(topics::GROUND_TRUTH, q())?,
+            events: node.publisher(topics::SIM_EVENTS, topics::events())?,
+            surroundings,
+            sensors,
+        })
+    }
+
+    /// Builds the messages of the current step.
+    pub fn build(
+        &mut self,
+        sim: &Sim,
+        step: u64,
+        source: &mut GroundTruth,
+    ) -> Result<StepMessages, Fail> {
+        let stamp = sec_to_stamp(sim.time());
+        let header = Header {
+            stamp: stamp.clone(),
+            frame_id: "map".to_owned(),
+        };
+        let mut m = StepMessages {
+            truth: traffic_state(sim, step, &header),
+            ..StepMessages::default()
+        };
+        if self.surroundings.is_some() {
+            m.surroundings = Some(
+                source
+                    .surroundings(sim, &stamp)
+                    .map_err(|e| Fail(1, format!("ground-truth surroundings: {e}")))?,
+            );
+        }
+        if let Some(s) = &mut self.sensors {
+            let frame = s.suite.step(&sim.vehicles(), sim.road(), sim.time());
+            m.cameras = frame
+                .camera_left
+                .map(|c| (true, c))
+                .into_iter()
+                .chain(frame.camera_right.map(|c| (false, c)))
+                .collect();
+            m.radars = frame.radars;
+            m.gps = frame.gps;
+            m.odometry = frame.odometry;
+        }
+        Ok(m)
+    }
+
+    /// Publishes a step's messages, `/clock` last (perception steps on `/clock`).
+    pub fn publish(&self, m: &StepMessages, now: RosTime) -> Result<(), Fail> {
+        self.truth.publish(m.truth.clone())?;
+        if let (Some(p), Some(s)) = (&self.surroundings, &m.surroundings) {
+            p.publish(s.clone())?;
+        }
+        if let Some(s) = &self.sensors {
+            for (left, c) in &m.cameras {
+                let p = if *left { &s.left } else { &s.right };
+                p.publish(c.clone())?;
+            }
+            for r in &m.radars {
+                match s.radars.iter().find(|(f, _)| *f == r.header.frame_id) {
+                    Some((_, p)) => p.publish(r.clone())?,
+                    None => log::warn!("radar frame `{}` has no topic", r.header.frame_id),
+                }
+            }
+            if let Some(g) = &m.gps {
+                s.gps.publish(g.clone())?;
+            }
+            if let Some(o) = &m.odometry {
+                s.odometry.publish(o.clone())?;
+            }
+        }
+        self.clock.publish(now)?;
+        Ok(())
+    }
+
+    pub fn event(
+        &self,
+        sim: &Sim,
+        suite: &SuiteParams,
+        event: u8,
+        detail: String,
+    ) -> Result<(), Fail> {
+        self.events.publish(ManeuverEvent {
+            header: Header {
+                stamp: sec_to_stamp(sim.time()),
+                frame_id: String::new(),
+            },
+            event,
+            scenario: suite.label(),
+            strategy: suite.strategy.name().to_owned(),
+            seed: suite.seed,
+            other_vehicle_id: 0,
+            detail,
+        })?;
+        Ok(())
+    }
+}

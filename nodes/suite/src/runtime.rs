@@ -1,0 +1,126 @@
+//! What every event-driven node binary shares: the node clock, `/diagnostics` with input
+//! counters, rate-limited warnings, and the exit status of a failure.
+
+use std::time::{Duration, Instant};
+
+use riskmerge_params::ParamError;
+use riskmerge_ros::{Check, Clock, Diagnostics, NodeHandle, RosError, RosTime, Throttle};
+
+/// A failure with its exit status (2 configuration, 1 run time).
+#[derive(Debug)]
+pub struct Fail(pub u8, pub String);
+
+impl From<RosError> for Fail {
+    fn from(e: RosError) -> Self {
+        Fail(if e.is_config_error() { 2 } else { 1 }, e.to_string())
+    }
+}
+
+impl From<ParamError> for Fail {
+    fn from(e: ParamError) -> Self {
+        Fail(2, e.to_string())
+    }
+}
+
+/// Input counters reported on `/diagnostics`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Counters {
+    /// Inputs processed (stage runs).
+    pub processed: u64,
+    /// Resent inputs answered from the cache.
+    pub repeats: u64,
+    /// Inputs older than the last processed one (ignored).
+    pub old: u64,
+    /// Inputs rejected at the boundary (non-finite, absurd).
+    pub rejected: u64,
+    /// Samples that could not be decoded.
+    pub malformed: u64,
+    /// Cycles run on a fail-safe input.
+    pub fail_safe: u64,
+}
+
+/// Clock, diagnostics and warnings of one node.
+pub struct Runtime {
+    /// The node clock (`use_sim_time`).
+    pub clock: Clock,
+    diagnostics: Diagnostics,
+    throttle: Throttle,
+    /// Input counters.
+    pub counters: Counters,
+    target: String,
+}
+
+impl Runtime {
+    /// The runtime of `node`.
+    pub fn new(node: &mut NodeHandle, use_sim_time: bool) -> Result<Self, RosError> {
+        Ok(Runtime {
+            clock: Clock::from_use_sim_time(node, use_sim_time)?,
+            diagnostics: Diagnostics::new(node)?,
+            throttle: Throttle::new(Duration::from_secs(1)),
+            counters: Counters::default(),
+            target: node.name().to_owned(),
+        })
+    }
+
+    /// A rate-limited WARN (one per second per `key`).
+    pub fn warn(&mut self, key: &str, message: &str) {
+        self.throttle
+            .warn(&self.target, key, Instant::now(), message);
+    }
+
+    /// Counts and reports a sample that could not be read.
+    pub fn read_error(&mut self, e: &RosError) {
+        self.counters.malformed += 1;
+        self.warn("read", &e.to_string());
+    }
+
+    /// Counts an input older than the last processed one.
+    pub fn old_input(&mut self, what: &str) {
+        self.counters.old += 1;
+        self.warn(
+            "old",
+            &format!("{what}: stamp older than the last one processed; ignored"),
+        );
+    }
+
+    /// Updates the `inputs` check (ERROR while `fail_safe` says why) and publishes
+    /// `/diagnostics` when due.
+    pub fn report(&mut self, fail_safe: Option<&str>) -> Result<(), RosError> {
+        let c = self.counters;
+        let check = match fail_safe {
+            Some(why) => Check::error("inputs", why.to_owned()),
+            None if c.rejected + c.malformed > 0 => Check::warn("inputs", "some inputs rejected"),
+            None => Check::ok("inputs", "ok"),
+        };
+        self.diagnostics.update(
+            check
+                .with("processed", c.processed)
+                .with("repeats", c.repeats)
+                .with("old", c.old)
+                .with("rejected", c.rejected)
+                .with("malformed", c.malformed)
+                .with("fail_safe_cycles", c.fail_safe),
+        );
+        let now = self.clock.now();
+        self.diagnostics.publish_if_due(now)?;
+        Ok(())
+    }
+
+    /// Publishes `/diagnostics` now (at shutdown).
+    pub fn flush(&mut self) -> Result<(), RosError> {
+        let now: RosTime = self.clock.now();
+        self.diagnostics.publish_now(now)
+    }
+}
+
+/// Runs `body` and turns its result into the process exit status, logging failures.
+pub fn exit_with(name: &str, r: Result<(), Fail>) -> std::process::ExitCode {
+    match r {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(Fail(code, msg)) => {
+            log::error!("{msg}");
+            eprintln!("{name}: {msg}");
+            std::process::ExitCode::from(code)
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! Topic names of the suite (all remappable with `-r from:=to`) and their QoS.
+
+use riskmerge_ros::{QosProfile, qos};
+
+/// Ground truth traffic (`riskmerge_msgs/TrafficState`), for evaluation only.
+pub const GROUND_TRUTH: &str = "/sim/ground_truth";
+/// Simulator events (`riskmerge_msgs/ManeuverEvent`: scenario start/end, collision).
+pub const SIM_EVENTS: &str = "/sim/events";
+/// Perception output (`riskmerge_msgs/Surroundings`).
+pub const SURROUNDINGS: &str = "/perception/surroundings";
+/// Merge posteriors (`riskmerge_msgs/MergeRisk`).
+pub const MERGE_RISK: &str = "/risk/merge";
+/// Lane-change risk (`riskmerge_msgs/LaneChangeRisk`).
+pub const LANE_CHANGE_RISK: &str = "/risk/lane_change";
+/// Planner state (`riskmerge_msgs/PlannerState`).
+pub const PLANNER_STATE: &str = "/planner/state";
+/// Planner transitions (`riskmerge_msgs/ManeuverEvent`).
+pub const PLANNER_EVENTS: &str = "/planner/events";
+/// The AV command (`ackermann_msgs/AckermannDriveStamped`).
+pub const COMMAND: &str = "/control/command";
+/// Left lane camera (`riskmerge_msgs/LaneMarking`).
+pub const CAMERA_LEFT: &str = "/sensors/camera_left/lane_marking";
+/// Right lane camera.
+pub const CAMERA_RIGHT: &str = "/sensors/camera_right/lane_marking";
+/// Radars (`radar_msgs/RadarTracks`), in the sensor suite's order front, rear, left, right.
+pub const RADARS: [&str; 4] = [
+    "/sensors/radar_front/tracks",
+    "/sensors/radar_rear/tracks",
+    "/sensors/radar_left/tracks",
+    "/sensors/radar_right/tracks",
+];
+/// GPS (`sensor_msgs/NavSatFix`).
+pub const GPS: &str = "/sensors/gps/fix";
+/// Wheel odometry (`geometry_msgs/TwistStamped`).
+pub const ODOMETRY: &str = "/sensors/odometry";
+
+/// History depth of the lockstep pipeline topics: enough for every sample of a few steps.
+pub const PIPELINE_DEPTH: usize = 64;
+
+/// QoS of every pipeline topic (sensors included): reliable, keep last
+/// [`PIPELINE_DEPTH`]. Reliable sensors keep lockstep runs lossless; best-effort readers
+/// (e.g. `ros2 topic echo --qos-reliability best_effort`) still match.
+pub fn pipeline() -> QosProfile {
+    qos::reliable(PIPELINE_DEPTH)
+}
+
+/// QoS of `/sim/events` and `/planner/events`: reliable, deep (events are rare).
+pub fn events() -> QosProfile {
+    qos::reliable(256)
+}
