@@ -131,3 +131,10 @@ sim_bridge:
       max_accel: 5.0
       max_brake: 9.0
       finish_before_end: 100.0
+    backend: "builtin"
+    sumo:
+      sumo_binary: ""
+      netconvert_binary: ""
+      net_dir: "config/sumo"
+      lane_change_duration_s: 3.0
+      connect_timeout_s: 30.0

@@ -69,9 +69,12 @@ impl Rate {
         let late = now - self.next;
         let skipped = (late.as_nanos() / self.period.as_nanos()) as u64 + 1;
         let skip_u32 = u32::try_from(skipped).unwrap_or(u32::MAX);
-        self.next += self.period * skip_u32;
+        // This tick runs at the first deadline still ahead; the one after it is a period later
+        // (leaving `next` at the wake time would count every following tick as late).
+        let wake = self.next + self.period * skip_u32;
+        self.next = wake + self.period;
         self.missed += skipped;
-        (self.next.saturating_duration_since(now), skipped)
+        (wake.saturating_duration_since(now), skipped)
     }
 
     /// Waits for the next deadline (returning early on shutdown).
@@ -121,9 +124,12 @@ mod tests {
         // Deadline is 20 ms; at 65 ms deadlines 20, 40, 60 have passed -> next is 80 ms.
         assert_eq!(r.advance(ms(65)), (Duration::from_millis(15), 3));
         assert_eq!(r.missed(), 3);
-        // Exactly on the following deadline (100 ms) is on time.
-        assert_eq!(r.advance(ms(80)), (Duration::ZERO, 0));
-        assert_eq!(r.ticks(), 2);
+        // The late tick ran at 80 ms; the next one is due at 100 ms, and is on time
+        // (a tick after a late one must not count as late too).
+        assert_eq!(r.advance(ms(81)), (Duration::from_millis(19), 0));
+        assert_eq!(r.advance(ms(100)), (Duration::from_millis(20), 0));
+        assert_eq!(r.missed(), 3);
+        assert_eq!(r.ticks(), 3);
     }
 
     #[test]

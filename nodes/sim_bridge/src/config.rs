@@ -112,6 +112,11 @@ pub struct ScenarioConfig {
     pub yielding: YieldConfig,
     /// The AV.
     pub ego: EgoConfig,
+    /// Which traffic simulator runs the scenario (`builtin` or `sumo`; see
+    /// [`crate::open_backend`]).
+    pub backend: crate::backend::BackendKind,
+    /// How to run SUMO when `backend` is `sumo`.
+    pub sumo: crate::sumo::SumoConfig,
 }
 
 impl Default for ScenarioConfig {
@@ -133,6 +138,8 @@ impl Default for ScenarioConfig {
             inflow: InflowConfig::default(),
             yielding: YieldConfig::default(),
             ego: EgoConfig::default(),
+            backend: crate::backend::BackendKind::Builtin,
+            sumo: crate::sumo::SumoConfig::default(),
         }
     }
 }

@@ -14,9 +14,9 @@
 use riskmerge_dynamics::bicycle::BicycleState;
 use serde::{Deserialize, Serialize};
 
-use crate::config::ScenarioKind;
+use crate::config::{ScenarioConfig, ScenarioKind};
 use crate::driver::Driver;
-use crate::road::LEFTMOST_LANE;
+use crate::road::{LEFTMOST_LANE, Road};
 use crate::sim::{EgoRuntime, Sim};
 use crate::vehicle::{Control, EGO_ID, Origin, Vehicle, VehicleId};
 
@@ -164,35 +164,50 @@ impl Sim {
 
     /// The AV's state, if it has been inserted.
     pub fn ego(&self) -> Option<EgoState> {
-        let rt = self.ego?;
-        let v = self.vehicles.iter().find(|v| v.is_ego())?;
-        Some(EgoState {
-            x: v.x,
-            y: v.y,
-            heading: v.heading,
-            speed: v.v,
-            accel: v.a,
-            steer: rt.steer,
-            lane: self.road.lane_by_y(v.y),
-            length: v.length,
-            width: v.width,
-            bicycle: rt.state,
-        })
+        ego_state(self.ego, &self.vehicles, &self.road)
     }
 
     /// The AV's start and target lanes.
     pub fn mission(&self) -> EgoMission {
-        match self.cfg.kind {
-            ScenarioKind::Merge => EgoMission {
-                start_lane: 0,
-                target_lane: crate::road::MERGE_TARGET_LANE,
-                slow_vehicle: None,
-            },
-            ScenarioKind::LaneChange => EgoMission {
-                start_lane: self.cfg.ego.lane_change_lane,
-                target_lane: LEFTMOST_LANE,
-                slow_vehicle: self.slow_vehicle,
-            },
-        }
+        mission_of(&self.cfg, self.slow_vehicle)
+    }
+}
+
+/// The AV's public state from its runtime and its vehicle entry (shared with the SUMO
+/// backend).
+pub(crate) fn ego_state(
+    rt: Option<EgoRuntime>,
+    vehicles: &[Vehicle],
+    road: &Road,
+) -> Option<EgoState> {
+    let rt = rt?;
+    let v = vehicles.iter().find(|v| v.is_ego())?;
+    Some(EgoState {
+        x: v.x,
+        y: v.y,
+        heading: v.heading,
+        speed: v.v,
+        accel: v.a,
+        steer: rt.steer,
+        lane: road.lane_by_y(v.y),
+        length: v.length,
+        width: v.width,
+        bicycle: rt.state,
+    })
+}
+
+/// The mission of the scenario (shared with the SUMO backend).
+pub(crate) fn mission_of(cfg: &ScenarioConfig, slow_vehicle: Option<VehicleId>) -> EgoMission {
+    match cfg.kind {
+        ScenarioKind::Merge => EgoMission {
+            start_lane: 0,
+            target_lane: crate::road::MERGE_TARGET_LANE,
+            slow_vehicle: None,
+        },
+        ScenarioKind::LaneChange => EgoMission {
+            start_lane: cfg.ego.lane_change_lane,
+            target_lane: LEFTMOST_LANE,
+            slow_vehicle,
+        },
     }
 }

@@ -14,8 +14,12 @@
 //!   [`EgoCommand`] and returns a [`StepOutcome`]; queries give ground truth
 //!   ([`Sim::vehicles`], [`Sim::leader`], [`Sim::follower`], [`Sim::leaders`]),
 //!   [`Sim::accepted_gaps`], [`Sim::detector_counts`], [`Sim::inflow_stats`].
+//! - [`TrafficBackend`]: the same interface over the built-in [`Sim`] and SUMO
+//!   ([`sumo::SumoSim`], the scenario on Eclipse SUMO over TraCI); [`open_backend`] picks
+//!   one by [`BackendKind`].
 #![warn(missing_docs)]
 
+pub mod backend;
 mod collision;
 pub mod config;
 mod detector;
@@ -33,12 +37,14 @@ mod params;
 mod queries;
 pub mod road;
 mod sim;
+pub mod sumo;
 #[cfg(test)]
 mod testutil;
 mod validate;
 mod vehicle;
 mod world;
 
+pub use backend::{BackendError, BackendKind, TrafficBackend, open_backend};
 pub use collision::Collision;
 pub use config::{Condition, ScenarioConfig, ScenarioKind, demand_veh_h_per_lane};
 pub use detector::DetectorReading;

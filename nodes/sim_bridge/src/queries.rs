@@ -6,11 +6,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::ScenarioConfig;
 use crate::detector::DetectorReading;
+use crate::index::LaneIndex;
 use crate::inflow::InflowStats;
 use crate::merging::AcceptedGap;
 use crate::road::Road;
 use crate::sim::Sim;
-use crate::vehicle::{VehicleId, VehicleSnapshot};
+use crate::vehicle::{Vehicle, VehicleId, VehicleSnapshot};
 
 /// A neighbouring vehicle and the gap to it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -38,27 +39,14 @@ pub struct LeaderLink {
     pub leader: Option<Neighbor>,
 }
 
-impl Sim {
-    /// Current simulation time (s).
-    pub fn time(&self) -> f64 {
-        self.time
-    }
+/// The ground-truth queries over a vehicle list and its lane index (shared by the
+/// built-in simulator and the SUMO backend).
+pub(crate) struct Truth<'a> {
+    pub vehicles: &'a [Vehicle],
+    pub index: &'a LaneIndex,
+}
 
-    /// Time the warm-up ended and the AV was inserted (s).
-    pub fn run_start_time(&self) -> f64 {
-        self.run_start
-    }
-
-    /// The configuration this run uses.
-    pub fn config(&self) -> &ScenarioConfig {
-        &self.cfg
-    }
-
-    /// Road geometry.
-    pub fn road(&self) -> &Road {
-        &self.road
-    }
-
+impl Truth<'_> {
     /// Ground truth of every vehicle (the AV included), in creation order.
     pub fn vehicles(&self) -> Vec<VehicleSnapshot> {
         self.vehicles
@@ -128,6 +116,61 @@ impl Sim {
                 }
             })
             .collect()
+    }
+}
+
+impl Sim {
+    /// Current simulation time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Time the warm-up ended and the AV was inserted (s).
+    pub fn run_start_time(&self) -> f64 {
+        self.run_start
+    }
+
+    /// The configuration this run uses.
+    pub fn config(&self) -> &ScenarioConfig {
+        &self.cfg
+    }
+
+    /// Road geometry.
+    pub fn road(&self) -> &Road {
+        &self.road
+    }
+
+    /// Ground truth of every vehicle (the AV included), in creation order.
+    pub fn vehicles(&self) -> Vec<VehicleSnapshot> {
+        self.truth().vehicles()
+    }
+
+    /// Ground truth of one vehicle.
+    pub fn vehicle(&self, id: VehicleId) -> Option<VehicleSnapshot> {
+        self.truth().vehicle(id)
+    }
+
+    /// Nearest vehicle in `lane` ahead of vehicle `id` (by centre x), whichever lane `id`
+    /// is in.
+    pub fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+        self.truth().leader(id, lane)
+    }
+
+    /// Nearest vehicle in `lane` behind vehicle `id` (by centre x).
+    pub fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+        self.truth().follower(id, lane)
+    }
+
+    /// Every vehicle with its own leader (lane of its centre), for TET/TIT over all vehicles.
+    pub fn leaders(&self) -> Vec<LeaderLink> {
+        self.truth().leaders()
+    }
+
+    fn truth(&self) -> Truth<'_> {
+        Truth {
+            vehicles: &self.vehicles,
+            index: &self.index,
+        }
     }
 
     /// Lead and lag gaps accepted by human merging vehicles so far (warm-up included).
