@@ -10,6 +10,8 @@
 //! - [`lane_change`]: stage 1a (downstream gap), 1b (upstream gap) and 2 (maneuvering) risk
 //!   minimisations solved to the exact global optimum ([`bilinear`], [`poly`]), the gap
 //!   acceptance and TTC trigger, the TTC baseline, and the lane-change FSM.
+//! - [`stage`]: the node's per-cycle logic on `riskmerge_msgs` messages (shared by the DDS
+//!   node and the in-process experiment runner).
 //! - [`Planner`]: the FSM the configuration selects, `step(&inputs, now) -> output`.
 //!
 //! Inputs ([`inputs`]) and outputs ([`output`]) are plain serialisable structs; every input
@@ -27,6 +29,7 @@ pub mod output;
 mod planner;
 pub mod poly;
 use riskmerge_risk as risk;
+pub mod stage;
 pub mod timing;
 
 pub use config::{ConfigError, PlannerConfig};

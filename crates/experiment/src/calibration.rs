@@ -1,0 +1,101 @@
+//! Critical gaps of the gap-based merge strategies (4.1.2): the 50th and 85th percentiles
+//! of the lead and lag gaps that the simulator's **human** merging drivers accepted.
+//!
+//! **\[choice\]** One calibration pass per condition, independent of the runs (so a run's
+//! result never depends on which other seeds are run): the merge scenario of that
+//! condition, traffic only (no AV), seed `calibration_seed`, the usual warm-up and then
+//! `calibration_s` simulated seconds. Every merge decided after the warm-up counts; a
+//! merge with no vehicle on a side (an unbounded gap) does not enter that side's
+//! percentiles. Percentiles interpolate linearly (numpy's default).
+
+use riskmerge_planner::config::{CriticalGaps, GapPair};
+use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
+use serde::Serialize;
+
+use crate::error::ExperimentError;
+use crate::metrics::percentile;
+use crate::spec::ExperimentConfig;
+
+/// The critical gaps of one condition and the sample they came from.
+#[derive(Debug, Clone, Serialize)]
+pub struct Calibration {
+    /// Condition.
+    pub condition: Condition,
+    /// The percentiles (m).
+    pub gaps: CriticalGaps,
+    /// Human merges recorded.
+    pub merges: usize,
+    /// Of those, with a lead vehicle.
+    pub lead_samples: usize,
+    /// Of those, with a lag vehicle.
+    pub lag_samples: usize,
+    /// Traffic seed of the pass.
+    pub seed: u64,
+    /// Simulated time recorded after the warm-up (s).
+    pub recorded_s: f64,
+}
+
+/// Percentiles of accepted gaps; a side with no sample gets 0 m (always accepted).
+pub fn critical_gaps(lead: &[f64], lag: &[f64]) -> CriticalGaps {
+    let p = |xs: &[f64], q| percentile(xs, q).unwrap_or(0.0);
+    CriticalGaps {
+        gap50: GapPair {
+            lead_m: p(lead, 0.5),
+            lag_m: p(lag, 0.5),
+        },
+        gap85: GapPair {
+            lead_m: p(lead, 0.85),
+            lag_m: p(lag, 0.85),
+        },
+    }
+}
+
+/// Runs the calibration pass of `condition`.
+pub fn calibrate(
+    condition: Condition,
+    cfg: &ExperimentConfig,
+) -> Result<Calibration, ExperimentError> {
+    let mut s = ScenarioConfig::new(ScenarioKind::Merge, condition);
+    s.insert_ego = false;
+    if let Some(w) = cfg.warm_up_s {
+        s.warm_up_s = w;
+    }
+    s.max_run_s = cfg.calibration_s;
+    let mut sim = Sim::new(&s, cfg.calibration_seed)?;
+    let start = sim.time();
+    while !sim.step(&EgoCommand::default()).is_terminal() {}
+    let accepted: Vec<_> = sim
+        .accepted_gaps()
+        .iter()
+        .filter(|g| g.time >= start)
+        .collect();
+    let lead: Vec<f64> = accepted.iter().filter_map(|g| g.lead_gap).collect();
+    let lag: Vec<f64> = accepted.iter().filter_map(|g| g.lag_gap).collect();
+    Ok(Calibration {
+        condition,
+        gaps: critical_gaps(&lead, &lag),
+        merges: accepted.len(),
+        lead_samples: lead.len(),
+        lag_samples: lag.len(),
+        seed: cfg.calibration_seed,
+        recorded_s: sim.time() - start,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_of_accepted_gaps() {
+        // numpy.percentile([5, 10, 20, 40], [50, 85]) = 15.0, 31.0
+        // numpy.percentile([8, 12], [50, 85]) = 10.0, 11.4
+        let g = critical_gaps(&[20.0, 5.0, 40.0, 10.0], &[12.0, 8.0]);
+        assert_eq!(g.gap50.lead_m, 15.0);
+        assert!((g.gap85.lead_m - 31.0).abs() < 1e-12);
+        assert_eq!(g.gap50.lag_m, 10.0);
+        assert!((g.gap85.lag_m - 11.4).abs() < 1e-12);
+        let none = critical_gaps(&[], &[3.0]);
+        assert_eq!(none.gap85.lead_m, 0.0);
+    }
+}

@@ -1,0 +1,40 @@
+//! The experiment runner: the dissertation's merge and lane-change experiments (Jin 2021,
+//! METHOD.md §9–§10) reproduced in one process, deterministically per seed.
+//!
+//! The problem: compare the risk-based merge and lane-change strategies with their
+//! baselines on many seeded traffic runs, with the metrics of §9, and report them beside
+//! the published figures. The nodes' own per-cycle logic runs here, on the very messages
+//! the DDS node suite exchanges, in lockstep at the simulator's 0.02 s step:
+//!
+//! `Sim` → [`source`] (`Surroundings`) → `riskmerge_risk::stage` (`MergeRisk`) →
+//! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → [`controller`]
+//! (`AckermannDriveStamped`) → `Sim`.
+//!
+//! - [`spec`]: strategies, run specifications, [`ExperimentConfig`];
+//! - [`run`]: one run; [`observe`]: what it measures; [`metrics`]: the §9 formulas;
+//! - [`calibration`]: critical gaps G50/G85 from the simulator's human merges;
+//! - [`parallel`]: all runs on worker threads; [`result`]: runs, aggregates, JSON;
+//! - [`report`] and [`plots`]: `report.md` and the PNG figures; [`output`] writes them.
+//!
+//! Nothing reads a clock or iterates a hash map: the same seeds give the same bytes.
+#![warn(missing_docs)]
+
+pub mod calibration;
+pub mod controller;
+pub mod error;
+pub mod metrics;
+pub mod observe;
+pub mod output;
+pub mod parallel;
+pub mod plots;
+pub mod report;
+pub mod result;
+pub mod run;
+pub mod source;
+pub mod spec;
+
+pub use error::ExperimentError;
+pub use parallel::{Experiment, run_experiment, specs};
+pub use result::{Aggregate, RunResult, Summary};
+pub use run::run_one;
+pub use spec::{ExperimentConfig, PerceptionKind, RunSpec, Strategy};

@@ -1,0 +1,183 @@
+//! `riskmerge experiment`: the dissertation's merge and lane-change experiments.
+//!
+//! Runs every (condition, strategy, seed) of one scenario in lockstep (sim → perception →
+//! risk → planner → controller), in parallel over `--jobs` threads, and writes
+//! `DIR/summary.json`, `DIR/report.md` and the PNG figures. Seeds are `first-seed ..
+//! first-seed + seeds`. The same arguments give a byte-identical `summary.json`; the
+//! progress bar and the elapsed time go to stderr only.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use riskmerge_experiment::output::{write_all, write_summary};
+use riskmerge_experiment::report::ReportContext;
+use riskmerge_experiment::{
+    ExperimentConfig, PerceptionKind, RunResult, Strategy, run_experiment, specs,
+};
+use riskmerge_sim::{Condition, ScenarioKind};
+
+use super::UsageError;
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ScenarioArg {
+    Merge,
+    LaneChange,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ConditionArg {
+    Uncongested,
+    NearCongested,
+    Congested,
+    All,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum StrategyArg {
+    Risk,
+    Gap50,
+    Gap85,
+    Ttc,
+    All,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum PerceptionArg {
+    GroundTruth,
+    Sensors,
+}
+
+/// Arguments of `riskmerge experiment`.
+#[derive(Args)]
+pub struct ExperimentArgs {
+    /// Which experiment.
+    #[arg(long, value_enum)]
+    scenario: ScenarioArg,
+    /// Traffic condition(s); the lane change runs its near-congested demand only
+    /// (default: all for merge, near-congested for lane change).
+    #[arg(long, value_enum)]
+    condition: Option<ConditionArg>,
+    /// Strategy or `all` of the scenario's (merge: risk, gap50, gap85; lane change: risk, ttc).
+    #[arg(long, value_enum, default_value = "all")]
+    strategy: StrategyArg,
+    /// Runs per condition and strategy.
+    #[arg(long)]
+    seeds: u64,
+    /// First traffic seed.
+    #[arg(long, default_value_t = 0)]
+    first_seed: u64,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+    /// Worker threads (default: available cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Where the Surroundings come from.
+    #[arg(long, value_enum, default_value = "ground-truth")]
+    perception: PerceptionArg,
+    /// Write summary.json only (no report, no figures).
+    #[arg(long)]
+    summary_only: bool,
+    /// TrueType font for the figures' text.
+    #[arg(long, default_value = riskmerge_experiment::plots::DEFAULT_FONT)]
+    font: PathBuf,
+}
+
+fn usage(msg: String) -> anyhow::Error {
+    anyhow::Error::new(UsageError(msg))
+}
+
+/// Runs the subcommand.
+pub fn run(args: ExperimentArgs) -> Result<()> {
+    let kind = match args.scenario {
+        ScenarioArg::Merge => ScenarioKind::Merge,
+        ScenarioArg::LaneChange => ScenarioKind::LaneChange,
+    };
+    let conditions: Vec<Condition> = match (kind, args.condition) {
+        (
+            ScenarioKind::LaneChange,
+            None | Some(ConditionArg::All | ConditionArg::NearCongested),
+        ) => {
+            vec![Condition::NearCongested]
+        }
+        (ScenarioKind::LaneChange, Some(_)) => {
+            return Err(usage(
+                "--condition: the lane-change experiment runs near-congested traffic only".into(),
+            ));
+        }
+        (_, None | Some(ConditionArg::All)) => Condition::ALL.to_vec(),
+        (_, Some(ConditionArg::Uncongested)) => vec![Condition::Uncongested],
+        (_, Some(ConditionArg::NearCongested)) => vec![Condition::NearCongested],
+        (_, Some(ConditionArg::Congested)) => vec![Condition::Congested],
+    };
+    let strategies: Vec<Strategy> = match args.strategy {
+        StrategyArg::All => Strategy::of(kind).to_vec(),
+        StrategyArg::Risk => vec![Strategy::Risk],
+        StrategyArg::Gap50 => vec![Strategy::Gap50],
+        StrategyArg::Gap85 => vec![Strategy::Gap85],
+        StrategyArg::Ttc => vec![Strategy::Ttc],
+    };
+    if let Some(s) = strategies.iter().find(|s| !s.fits(kind)) {
+        return Err(usage(format!(
+            "--strategy {} does not apply to this scenario",
+            s.name()
+        )));
+    }
+    if args.seeds == 0 {
+        return Err(usage("--seeds must be at least 1".into()));
+    }
+    let end = args
+        .first_seed
+        .checked_add(args.seeds)
+        .ok_or_else(|| usage("--first-seed + --seeds overflows".into()))?;
+    let cfg = ExperimentConfig {
+        perception: match args.perception {
+            PerceptionArg::GroundTruth => PerceptionKind::GroundTruth,
+            PerceptionArg::Sensors => PerceptionKind::Sensors,
+        },
+        ..ExperimentConfig::default()
+    };
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(usage("--jobs must be at least 1".into()));
+    }
+    let list = specs(kind, &conditions, &strategies, args.first_seed..end);
+    let bar = ProgressBar::new(list.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} runs {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    let started = Instant::now();
+    let on_run = |r: &RunResult| {
+        bar.set_message(format!("{} {} seed {}", r.condition, r.strategy, r.seed));
+        bar.inc(1);
+    };
+    let experiment =
+        run_experiment(&list, &cfg, jobs, &on_run).context("running the experiment")?;
+    bar.finish_and_clear();
+    let ctx = ReportContext {
+        command: std::env::args().skip(1).collect::<Vec<_>>().join(" "),
+        perception: match cfg.perception {
+            PerceptionKind::GroundTruth => "ground-truth".into(),
+            PerceptionKind::Sensors => "sensors".into(),
+        },
+    };
+    if args.summary_only {
+        write_summary(&args.out, &experiment.summary)?;
+    } else {
+        write_all(&args.out, &experiment, &ctx, &args.font)?;
+    }
+    eprintln!(
+        "riskmerge experiment: {} runs in {:.1} s on {jobs} threads; wrote {}",
+        list.len(),
+        started.elapsed().as_secs_f64(),
+        args.out.display()
+    );
+    Ok(())
+}
