@@ -20,12 +20,25 @@ struct Cli {
 #[derive(Subcommand)]
 enum Cmd {
     // Subcommands are added here, one variant per module of `cmd`.
+    /// Risk models on CSV rows (prior, posterior) and TTC.
+    Risk(cmd::risk::RiskArgs),
+    /// Refit the risk models and gap distributions from data (logit, glmm, gaps).
+    Fit(cmd::fit::FitArgs),
+    /// Run the merge or lane-change experiment; write summary.json, report.md and plots.
+    Experiment(cmd::experiment::ExperimentArgs),
+    /// MCAP bags: info, play, export --csv, recover.
+    Bag(cmd::bag::BagArgs),
 }
 
 fn main() -> ExitCode {
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("info")).init();
     let cli = Cli::parse();
-    let result: anyhow::Result<()> = match cli.cmd {};
+    let result: anyhow::Result<()> = match cli.cmd {
+        Cmd::Risk(args) => cmd::risk::run(args),
+        Cmd::Fit(args) => cmd::fit::run(args),
+        Cmd::Experiment(args) => cmd::experiment::run(args),
+        Cmd::Bag(args) => cmd::bag::run(args),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -1,5 +1,10 @@
 //! One module per subcommand.
 
+pub mod bag;
+pub mod experiment;
+pub mod fit;
+pub mod risk;
+
 /// Exit code for an error: 2 for bad input or configuration (the user can fix it), 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
     if e.chain().any(|c| c.is::<UsageError>()) { 2 } else { 1 }

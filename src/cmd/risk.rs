@@ -1,0 +1,274 @@
+//! `riskmerge risk`: evaluate the risk models on CSV rows, and TTC on the command line.
+//!
+//! `prior` and `posterior` stream a CSV (constant memory): every input column is written
+//! as it is, followed by the computed columns (`prior`; `risk` for lc-t1/lc-t2;
+//! `prior,lik_risky,lik_safe,posterior` for posterior). Column names are those of
+//! `shared/vectors/*.csv`. When the input already has a column of a computed name (the
+//! reference vectors carry their expected values that way), the input column is kept as
+//! it is and the computed one is written as `<name>_computed`, so the two can be compared
+//! side by side; a note goes to stderr. Numbers are written in shortest round-trip form.
+//! A missing column, an unparsable or non-finite cell, or a bad config is an error naming
+//! the column and the 1-based line; the exit code is then 2.
+
+use std::io::{self, BufReader, BufWriter, Read};
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use clap::{Args, Subcommand, ValueEnum};
+use riskmerge_params::ParamOverride;
+use riskmerge_risk::{MergeLagInputs, MergeLeadInputs, RiskConfig, RiskModel, ttc};
+
+use super::UsageError;
+
+mod csv_stream;
+use csv_stream::{push_f64, stream};
+
+/// Arguments of `riskmerge risk`.
+#[derive(Args)]
+pub struct RiskArgs {
+    #[command(subcommand)]
+    cmd: RiskCmd,
+}
+
+#[derive(Subcommand)]
+enum RiskCmd {
+    /// Prior risk of each CSV row (merge-lead, merge-lag) or lane-change risk (lc-t1, lc-t2).
+    Prior(PriorArgs),
+    /// Prior, both gap likelihoods and the posterior of each CSV row for one side.
+    Posterior(PosteriorArgs),
+    /// Time to collision of a follower and its leader (prints seconds, or inf).
+    Ttc(TtcArgs),
+}
+
+#[derive(Args)]
+struct ConfigArgs {
+    /// Parameter file(s) (ROS 2 YAML, node `risk_assessment`) applied over the shipped
+    /// defaults, in order.
+    #[arg(long = "config", value_name = "FILE")]
+    config: Vec<PathBuf>,
+    /// Parameter override `name:=value` (e.g. `merge.lead.intercept:=1.2`), after files.
+    #[arg(short = 'p', long = "param", value_name = "NAME:=VALUE")]
+    params: Vec<String>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum PriorModel {
+    MergeLead,
+    MergeLag,
+    LcT1,
+    LcT2,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SideArg {
+    Lead,
+    Lag,
+}
+
+#[derive(Args)]
+struct PriorArgs {
+    /// Which model.
+    #[arg(long, value_enum)]
+    model: PriorModel,
+    /// Input CSV (`-` for stdin).
+    #[arg(long, value_name = "FILE.csv")]
+    input: PathBuf,
+    #[command(flatten)]
+    config: ConfigArgs,
+}
+
+#[derive(Args)]
+struct PosteriorArgs {
+    /// Which side of the merge.
+    #[arg(long, value_enum)]
+    side: SideArg,
+    /// Input CSV (`-` for stdin).
+    #[arg(long, value_name = "FILE.csv")]
+    input: PathBuf,
+    #[command(flatten)]
+    config: ConfigArgs,
+}
+
+#[derive(Args)]
+struct TtcArgs {
+    /// Gap D, bumper to bumper, m.
+    #[arg(long, allow_negative_numbers = true)]
+    gap: f64,
+    /// Closing speed V = v_follower − v_leader, m/s.
+    #[arg(long, allow_negative_numbers = true)]
+    closing_speed: f64,
+    /// Closing acceleration a = a_follower − a_leader, m/s².
+    #[arg(long, allow_negative_numbers = true)]
+    closing_accel: f64,
+}
+
+/// What a CSV run computes.
+#[derive(Clone, Copy)]
+enum Job {
+    PriorLead,
+    PriorLag,
+    LcT1,
+    LcT2,
+    PosteriorLead,
+    PosteriorLag,
+}
+
+const LEAD_IN: &[&str] = &[
+    "acce_merge",
+    "remaining_distance",
+    "speed_lead",
+    "acce_lead",
+    "gap_lead",
+];
+const LAG_IN: &[&str] = &[
+    "speed_merge",
+    "acce_merge",
+    "speed_lag",
+    "acce_lag",
+    "gap_lag",
+    "remaining_distance",
+];
+const POSTERIOR_OUT: &[&str] = &["prior", "lik_risky", "lik_safe", "posterior"];
+
+impl Job {
+    fn inputs(self) -> &'static [&'static str] {
+        match self {
+            Job::PriorLead | Job::PosteriorLead => LEAD_IN,
+            Job::PriorLag | Job::PosteriorLag => LAG_IN,
+            Job::LcT1 => &["speed_lc_veh", "speed_front", "speed_lead"],
+            Job::LcT2 => &["speed_lead", "acce_lag", "gap_lag"],
+        }
+    }
+
+    fn outputs(self) -> &'static [&'static str] {
+        match self {
+            Job::PriorLead | Job::PriorLag => &["prior"],
+            Job::LcT1 | Job::LcT2 => &["risk"],
+            Job::PosteriorLead | Job::PosteriorLag => POSTERIOR_OUT,
+        }
+    }
+
+    /// Evaluate one row: `v` holds the inputs in [`Job::inputs`] order (all finite).
+    fn eval(
+        self,
+        m: &RiskModel,
+        v: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), riskmerge_risk::RiskError> {
+        let c = m.config();
+        let lead = || MergeLeadInputs {
+            acce_merge: v[0],
+            remaining_distance: v[1],
+            speed_lead: v[2],
+            acce_lead: v[3],
+            gap_lead: v[4],
+        };
+        let lag = || MergeLagInputs {
+            speed_merge: v[0],
+            acce_merge: v[1],
+            speed_lag: v[2],
+            acce_lag: v[3],
+            gap_lag: v[4],
+            remaining_distance: v[5],
+        };
+        match self {
+            Job::PriorLead => out[0] = c.merge.lead.prior(&lead()).p,
+            Job::PriorLag => out[0] = c.merge.lag.prior(&lag()).p,
+            Job::LcT1 => out[0] = c.lane_change.t1.risk(v[0], v[1], v[2]),
+            Job::LcT2 => out[0] = c.lane_change.t2.risk(v[0], v[1], v[2]),
+            Job::PosteriorLead | Job::PosteriorLag => {
+                let s = match self {
+                    Job::PosteriorLead => m.lead(Some(&lead()))?,
+                    _ => m.lag(Some(&lag()))?,
+                };
+                out.copy_from_slice(&[
+                    s.prior.p,
+                    s.likelihoods.risky(),
+                    s.likelihoods.safe(),
+                    s.posterior.value,
+                ]);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Run `riskmerge risk ...`.
+pub fn run(args: RiskArgs) -> Result<()> {
+    match args.cmd {
+        RiskCmd::Prior(a) => {
+            let job = match a.model {
+                PriorModel::MergeLead => Job::PriorLead,
+                PriorModel::MergeLag => Job::PriorLag,
+                PriorModel::LcT1 => Job::LcT1,
+                PriorModel::LcT2 => Job::LcT2,
+            };
+            run_csv(job, &a.input, &a.config)
+        }
+        RiskCmd::Posterior(a) => {
+            let job = match a.side {
+                SideArg::Lead => Job::PosteriorLead,
+                SideArg::Lag => Job::PosteriorLag,
+            };
+            run_csv(job, &a.input, &a.config)
+        }
+        RiskCmd::Ttc(a) => {
+            for (name, v) in [
+                ("--gap", a.gap),
+                ("--closing-speed", a.closing_speed),
+                ("--closing-accel", a.closing_accel),
+            ] {
+                if !v.is_finite() {
+                    return Err(UsageError(format!("{name} must be finite, got {v}")).into());
+                }
+            }
+            let mut s = String::new();
+            push_f64(&mut s, ttc(a.gap, a.closing_speed, a.closing_accel));
+            println!("{s}");
+            Ok(())
+        }
+    }
+}
+
+fn load_model(c: &ConfigArgs) -> Result<RiskModel> {
+    let overrides: Vec<ParamOverride> = c
+        .params
+        .iter()
+        .map(|p| ParamOverride::parse(p).map_err(|e| UsageError(e.to_string())))
+        .collect::<Result<_, _>>()?;
+    let config = RiskConfig::from_param_files(&c.config, &overrides)
+        .map_err(|e| UsageError(e.to_string()))?;
+    Ok(RiskModel::new(config).map_err(|e| UsageError(e.to_string()))?)
+}
+
+fn usage(msg: String) -> anyhow::Error {
+    UsageError(msg).into()
+}
+
+fn run_csv(job: Job, input: &Path, config: &ConfigArgs) -> Result<()> {
+    let model = load_model(config)?;
+    let name = input.display().to_string();
+    let source: Box<dyn Read + Send> = if input == Path::new("-") {
+        Box::new(io::stdin())
+    } else {
+        Box::new(
+            std::fs::File::open(input).map_err(|e| usage(format!("{name}: cannot open: {e}")))?,
+        )
+    };
+    let stdout = io::stdout().lock();
+    match stream(
+        job,
+        &model,
+        &name,
+        BufReader::with_capacity(1 << 16, source),
+        BufWriter::with_capacity(1 << 16, stdout),
+    ) {
+        Err(e)
+            if e.downcast_ref::<io::Error>()
+                .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe) =>
+        {
+            Ok(())
+        }
+        other => other,
+    }
+}
