@@ -18,3 +18,7 @@ float64 accel_mps2
 
 # Centre of the vehicle relative to the AV's centre, in the AV frame (x forward, y left) [m].
 geometry_msgs/Point relative_position
+
+# Estimated overall length of the vehicle [m] (from the radar size readings); the planner's
+# lane-change constraints need it (vehicle 1's length between the AV and vehicle 2).
+float64 length_m

@@ -8,8 +8,8 @@ std_msgs/Header header
 float64 ego_speed_mps
 float64 ego_accel_mps2
 
-# Lane the AV is in: 0 is the rightmost lane (the merging lane where there is one),
-# increasing to the left. -1 when unknown (no lane marking detected).
+# Lane the AV is in, in the road map's numbering (riskmerge roads: 0 is the merging lane,
+# freeway lanes 1, 2, 3 increasing to the left). -1 when unknown.
 int32 lane_index
 
 # Lateral offset of the AV from its lane centreline [m], positive to the left.

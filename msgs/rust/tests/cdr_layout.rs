@@ -73,13 +73,14 @@ fn bool_then_u32_then_f64_alignment() {
             y: -1.0,
             z: 0.0,
         },
+        length_m: 4.5,
     };
     let mut expected = vec![1, 0, 0, 0, 7, 0, 0, 0];
-    for x in [1.5, 2.0, -0.5, 3.0, -1.0, 0.0] {
+    for x in [1.5, 2.0, -0.5, 3.0, -1.0, 0.0, 4.5] {
         expected.extend_from_slice(&f64le(x));
     }
     assert_eq!(body(&v), expected);
-    assert_eq!(expected.len(), 56);
+    assert_eq!(expected.len(), 64);
 }
 
 #[test]

@@ -75,6 +75,7 @@ fn perceived(t: &TrackEstimate, gap: f64, ego: &EgoView) -> PerceivedVehicle {
         speed_mps: ego.speed_along + t.vs,
         accel_mps2: ego.accel + t.a_s,
         relative_position: Point { x, y, z: 0.0 },
+        length_m: t.length,
     }
 }
 
