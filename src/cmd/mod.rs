@@ -7,7 +7,11 @@ pub mod risk;
 
 /// Exit code for an error: 2 for bad input or configuration (the user can fix it), 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
-    if e.chain().any(|c| c.is::<UsageError>()) { 2 } else { 1 }
+    if e.chain().any(|c| c.is::<UsageError>()) {
+        2
+    } else {
+        1
+    }
 }
 
 /// An error in what the user gave us (a file, a column, a value): exit code 2.
