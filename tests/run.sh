@@ -21,10 +21,11 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 step "cargo build (all binaries, used by the Python tests)"
 cargo build --workspace --bins --examples --quiet
 
+target_dir="${CARGO_TARGET_DIR:-$root/target}"
 step "cargo test"
-cargo test --workspace --quiet 2>&1 | tee target/cargo-test.log
-grep -q '^test result: ' target/cargo-test.log || { echo "cargo test ran no test" >&2; exit 1; }
+cargo test --workspace --quiet 2>&1 | tee "$target_dir/cargo-test.log"
+grep -q '^test result: ' "$target_dir/cargo-test.log" || { echo "cargo test ran no test" >&2; exit 1; }
 
 step "pytest tests/python"
-RISKMERGE_BIN_DIR="${CARGO_TARGET_DIR:-$root/target}/debug" \
+RISKMERGE_BIN_DIR="$target_dir/debug" \
   .venv/bin/python -m pytest -q tests/python

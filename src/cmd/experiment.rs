@@ -17,6 +17,7 @@ use riskmerge_experiment::report::ReportContext;
 use riskmerge_experiment::{
     ExperimentConfig, PerceptionKind, RunResult, Strategy, run_experiment, specs,
 };
+use riskmerge_risk::RiskConfig;
 use riskmerge_sim::{Condition, ScenarioKind};
 
 use super::UsageError;
@@ -81,6 +82,10 @@ pub struct ExperimentArgs {
     /// Write summary.json only (no report, no figures).
     #[arg(long)]
     summary_only: bool,
+    /// ROS 2 parameter file for the risk_assessment node, applied over the shipped
+    /// defaults for the risk stage of every run.
+    #[arg(long, value_name = "FILE")]
+    risk_config: Option<PathBuf>,
     /// TrueType font for the figures' text.
     #[arg(long, default_value = riskmerge_experiment::plots::DEFAULT_FONT)]
     font: PathBuf,
@@ -133,7 +138,13 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
         .first_seed
         .checked_add(args.seeds)
         .ok_or_else(|| usage("--first-seed + --seeds overflows".into()))?;
+    let risk = match &args.risk_config {
+        Some(path) => RiskConfig::from_param_files(std::slice::from_ref(path), &[])
+            .map_err(|e| usage(format!("--risk-config {}: {e}", path.display())))?,
+        None => RiskConfig::default(),
+    };
     let cfg = ExperimentConfig {
+        risk,
         perception: match args.perception {
             PerceptionArg::GroundTruth => PerceptionKind::GroundTruth,
             PerceptionArg::Sensors => PerceptionKind::Sensors,
