@@ -17,7 +17,9 @@ controller:
       delta: 4.0                  # acceleration exponent
       max_decel: 8.0              # m/s², physical braking limit; lower output clamp is -max_decel
       invalid_input_decel: 1.7    # m/s², braking commanded on non-finite input
-      lane_end_stop_margin: 0.5   # m, stop this far before the end of a lane that ends
+      lane_end_stop_margin: 12.0  # m, stop this far before the end of a lane that ends [choice:
+                                  #    beyond the planner's merge.feasibility.min_lane_left_m, so a
+                                  #    merge is still possible from standstill]
     mpc:                          # lateral control (METHOD §6, Eq. 3-14 to 3-17)
       horizon_steps: 50           # steps (h = 1 s)
       dt: 0.02                    # s

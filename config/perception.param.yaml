@@ -1,8 +1,9 @@
 # Perception (riskmerge_perception::PerceptionConfig). Units: SI (m, s, rad, m/s, m/s²);
 # psd = spectral density of the white noise driving a filter (jerk: m²/s⁵, accel: m²/s³).
 # map and radars/ego_sensors repeat the simulator road and config/sensors.param.yaml (a test
-# checks the defaults agree). For the lane-change scenario set map.lowest_lane: 1 and drop
-# map.merge_end_x_m. Generated from the Rust defaults (the one source):
+# checks the defaults agree). The perception node replaces map.lane_width_m, lowest_lane and
+# merge_end_x_m with the road of the scenario it runs (suite.scenario), as the in-process
+# runner does. Generated from the Rust defaults (the one source):
 #   cargo run -p riskmerge_perception --example write_perception_params > config/perception.param.yaml
 # (then re-add this header). A test checks this file equals the defaults.
 perception:
@@ -56,6 +57,8 @@ perception:
       heading_sd_rad: 0.004
       gps_sd_m: 0.5
       odometry_speed_sd_mps: 0.05
+      camera_heading_sd_rad: 0.005
+      odometry_yaw_rate_sd_radps: 0.002
     filter:
       ego_jerk_psd: 1.0
       ego_lateral_psd: 0.5

@@ -14,7 +14,6 @@ planner:
       hold_s: 1.0               # s
     merge:
       strategy: risk            # risk | gap50 | gap85 (4.1.2)
-      risk_threshold: 0.5       # probability: merge when both posteriors are below this
       merge_lane: 0             # lane index of the on-ramp merge (acceleration) lane
       target_lane: 1            # lane index of the freeway lane to merge into
       zone_length_m: 125.0      # m: merging zone = the last zone_length_m of the merge lane [choice:
@@ -26,6 +25,17 @@ planner:
         gap85:
           lead_m: 35.0
           lag_m: 35.0
+      feasibility:              # kinematic feasibility gate on every strategy's "safe" [choice: not
+                                #    in METHOD; the risk threshold itself is risk_assessment's
+                                #    merge.threshold, carried in each /risk/merge message]
+        enabled: true           # false = METHOD §7's strategies alone
+        max_decel_mps2: 4.6     # m/s²: braking the AV may need to stop closing on the lead, and
+                                #    the lag vehicle on the AV (METHOD §8's bound a_AV >= -4.6)
+        min_gap_m: 2.0          # m: gap left once speeds are equal (METHOD §8's D_min)
+        min_lane_left_m: 11.0   # m: merge lane left ahead of the front bumper: the S-curve of two
+                                #    arcs at the steering bound moving the AV's centre by
+                                #    (lane width + AV width)/2 = 2.85 m takes 2·sqrt(R·y − y²/4) =
+                                #    10.9 m, R = l_r / sin(atan(l_r·tan(0.25)/(l_f + l_r))) = 11.05 m
     lane_change:
       strategy: risk            # risk | ttc (4.2.2)
       origin_lane: 1            # lane the AV starts in

@@ -25,7 +25,7 @@
   <let name="suite" value="--ros-args --params-file $(var cfg)/suite.param.yaml -p suite.scenario:=$(var scenario) -p suite.condition:=$(var condition) -p suite.strategy:=$(var strategy) -p suite.seed:=$(var seed) -p suite.sensor_seed:=$(var sensor_seed) -p suite.clock_mode:=$(var clock_mode) -p suite.perception:=$(var perception) --params-file $(var cfg)/sim_bridge.param.yaml"/>
 
   <executable name="risk_assessment" output="screen"
-      cmd="$(var bin_dir)/risk_assessment $(var suite) --params-file $(var cfg)/risk_assessment.param.yaml"/>
+      cmd="$(var bin_dir)/risk_assessment $(var suite) --params-file $(var cfg)/planner.param.yaml --params-file $(var cfg)/controller.param.yaml --params-file $(var cfg)/risk_assessment.param.yaml"/>
   <executable name="planner" output="screen"
       cmd="$(var bin_dir)/planner $(var suite) --params-file $(var cfg)/planner.param.yaml"/>
   <executable name="controller" output="screen"

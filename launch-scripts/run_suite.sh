@@ -10,14 +10,23 @@
 #   --sensor-seed N     sensor-noise seed (default 1)
 #   --clock lockstep|realtime                            (default lockstep)
 #   --perception ground-truth|sensors                    (default ground-truth)
+#   --backend builtin|sumo   traffic simulator of sim_bridge (default builtin; sumo needs
+#                       `pip install eclipse-sumo`, e.g. tests/python/setup-venv.sh)
 #   --duration S        simulated run length after the AV appears (sim_bridge max_run_s)
 #   --warm-up S         traffic-only warm-up (sim_bridge warm_up_s)
 #   --timeout S         wall-clock limit of the whole run (default 600)
 #   --no-record         do not start the recorder
+#   --bag-dir DIR       directory the bag is written into (default: bags/ of the working directory)
+#   --bag-name NAME     bag name (default: riskmerge_YYYYmmdd_HHMMSS, UTC)
+#   --bag-form F        directory (NAME/NAME_0.mcap + metadata.yaml, default) | file (NAME.mcap)
 #   --no-build          do not run cargo build
 #   --log-dir DIR       node logs (default: a new directory under ${TMPDIR:-/tmp})
 #   --domain N          ROS_DOMAIN_ID (default: the environment's, else 0)
-# Environment: RISKMERGE_BIN_DIR (binaries; default <target>/debug), ROS_DOMAIN_ID,
+#   --rt-priority N     realtime clock: run every node SCHED_FIFO at priority N, sim_bridge
+#                       (the clock) at N+1 (default 10; 0 = the normal scheduler; needs
+#                       CAP_SYS_NICE or an rtprio limit)
+# Environment: RISKMERGE_BIN_DIR (binaries; default <target>/debug), RISKMERGE_WRAP_<node>
+# (command prefix for one node, e.g. RISKMERGE_WRAP_risk_assessment="ip netns exec h2"), ROS_DOMAIN_ID,
 # ROS_AUTOMATIC_DISCOVERY_RANGE / ROS_LOCALHOST_ONLY, ROS_STATIC_PEERS.
 # Exit status: sim_bridge's (0 the scenario ran to its end), 1 on timeout, 130 on Ctrl-C.
 set -uo pipefail
@@ -25,10 +34,12 @@ set -uo pipefail
 scenario="$1"; shift
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 condition=near-congested strategy=risk seed=1 sensor_seed=1 clock=lockstep
-perception=ground-truth duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
+perception=ground-truth backend=builtin duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
+rec_args=()
+rt_priority=10
 if [ "$scenario" = lane-change ]; then strategy=risk; fi
 
-usage() { sed -n '5,22p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '5,31p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "option $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -38,18 +49,24 @@ while [ $# -gt 0 ]; do
     --sensor-seed) need "$@"; sensor_seed=$2; shift 2 ;;
     --clock) need "$@"; clock=$2; shift 2 ;;
     --perception) need "$@"; perception=$2; shift 2 ;;
+    --backend) need "$@"; backend=$2; shift 2 ;;
     --duration) need "$@"; duration=$2; shift 2 ;;
     --warm-up) need "$@"; warm_up=$2; shift 2 ;;
     --timeout) need "$@"; timeout=$2; shift 2 ;;
     --no-record) record=0; shift ;;
+    --bag-dir) need "$@"; rec_args+=(-p "output_dir:=$2"); shift 2 ;;
+    --bag-name) need "$@"; rec_args+=(-p "bag_name:=$2"); shift 2 ;;
+    --bag-form) need "$@"; rec_args+=(-p "form:=$2"); shift 2 ;;
     --no-build) build=0; shift ;;
     --log-dir) need "$@"; log_dir=$2; shift 2 ;;
     --domain) need "$@"; export ROS_DOMAIN_ID=$2; shift 2 ;;
+    --rt-priority) need "$@"; rt_priority=$2; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "unknown option $1" >&2; usage >&2; exit 2 ;;
   esac
 done
 case "$clock" in lockstep|realtime) ;; *) echo "--clock must be lockstep or realtime" >&2; exit 2 ;; esac
+case "$backend" in builtin|sumo) ;; *) echo "--backend must be builtin or sumo" >&2; exit 2 ;; esac
 
 target="${CARGO_TARGET_DIR:-$root/target}"
 bin="${RISKMERGE_BIN_DIR:-$target/debug}"
@@ -70,12 +87,25 @@ record_flag=false
 [ "$record" = 1 ] && record_flag=true
 [ -n "$log_dir" ] || log_dir=$(mktemp -d "${TMPDIR:-/tmp}/riskmerge_run.XXXXXX")
 mkdir -p "$log_dir"
+# Real time on a shared machine: under the normal time-sharing scheduler a node can wait
+# tens of milliseconds for a core (the 20 ms step is then missed); SCHED_FIFO runs the
+# suite's processes (and their DDS threads) first, sim_bridge (the clock) above the others.
+# Every node blocks between messages, so they take only the CPU they need.
+rt=()
+if [ "$clock" = realtime ] && [ "$rt_priority" != 0 ]; then
+  if command -v chrt >/dev/null && chrt -f "$((rt_priority + 1))" true 2>/dev/null; then
+    rt=(chrt -f "$rt_priority")
+  else
+    echo "note: cannot run SCHED_FIFO priority $rt_priority (chrt missing or not permitted);" \
+      "real-time mode uses the normal scheduler and may miss steps on a loaded machine" >&2
+  fi
+fi
 
 common=(--ros-args --params-file "$root/config/suite.param.yaml"
   -p "suite.scenario:=$scenario" -p "suite.condition:=$condition" -p "suite.strategy:=$strategy"
   -p "suite.seed:=$seed" -p "suite.sensor_seed:=$sensor_seed" -p "suite.clock_mode:=$clock"
   -p "suite.perception:=$perception" -p "suite.record:=$record_flag")
-sim_args=()
+sim_args=(-p "sim_bridge:backend:=$backend")
 [ -n "$duration" ] && sim_args+=(-p "sim_bridge:max_run_s:=$duration")
 [ -n "$warm_up" ] && sim_args+=(-p "sim_bridge:warm_up_s:=$warm_up")
 
@@ -99,17 +129,28 @@ trap cleanup EXIT
 
 start() { # name, args...
   local n=$1; shift
-  "$bin/$n" "$@" >"$log_dir/$n.out" 2>"$log_dir/$n.log" &
+  # RISKMERGE_WRAP_<node>: a command prefix for that node, e.g. "ip netns exec host2" (it
+  # must exec the node, so that the pid is the node's).
+  local wrap_var="RISKMERGE_WRAP_$n"
+  local wrap=()
+  [ -n "${!wrap_var:-}" ] && read -r -a wrap <<<"${!wrap_var}"
+  local prio=("${rt[@]}")
+  [ "$n" = sim_bridge ] && [ ${#rt[@]} -gt 0 ] && prio=(chrt -f "$((rt_priority + 1))")
+  "${prio[@]}" "${wrap[@]}" "$bin/$n" "$@" >"$log_dir/$n.out" 2>"$log_dir/$n.log" &
   pids+=($!)
   echo "$! $n" >>"$log_dir/pids"
 }
 if [ "$record" = 1 ]; then
-  start recorder --ros-args --params-file "$root/config/recorder.param.yaml" -p use_sim_time:=true
+  start recorder --ros-args --params-file "$root/config/recorder.param.yaml" -p use_sim_time:=true \
+    "${rec_args[@]}"
 fi
 for n in "${nodes[@]}"; do
   [ "$n" = sim_bridge ] && continue
   params=()
-  [ -f "$root/config/$n.param.yaml" ] && params=(--params-file "$root/config/$n.param.yaml")
+  # risk_assessment evaluates the lane-change stages with the planner's configuration.
+  [ "$n" = risk_assessment ] && params+=(--params-file "$root/config/planner.param.yaml"
+    --params-file "$root/config/controller.param.yaml")
+  [ -f "$root/config/$n.param.yaml" ] && params+=(--params-file "$root/config/$n.param.yaml")
   start "$n" "${common[@]}" --params-file "$root/config/sim_bridge.param.yaml" "${params[@]}"
 done
 start sim_bridge "${common[@]}" --params-file "$root/config/sim_bridge.param.yaml" \

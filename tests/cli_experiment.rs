@@ -1,7 +1,7 @@
 //! `riskmerge experiment --risk-config FILE`: the file reaches the risk stage of every run
-//! (prior intercepts of 60 make every side's conflict probability ~1, so no gap is ever
-//! safe and the AV never merges; note the merge decision threshold itself is the planner's
-//! `merge.risk_threshold`, not the risk node's `merge.threshold`), and a
+//! (prior intercepts of 60 make every seen side's conflict probability ~1, so the AV waits
+//! until no vehicle is in range; the risk node's `merge.threshold` is the one threshold the
+//! planner's risk rule applies, carried in each `MergeRisk`), and a
 //! malformed file exits 2 naming the file and the key.
 
 use std::path::{Path, PathBuf};
@@ -81,14 +81,43 @@ fn risk_config_file_changes_the_merge_decision() {
     let (strict_text, strict_done) = summary(&out);
     assert_ne!(default_text, strict_text);
     assert!(!strict_done.is_empty(), "no run in {strict_text}");
+    // With prior log-odds of 60 every side with a vehicle has a posterior of ~1, so the AV
+    // can merge only once neither side has a vehicle in radar range: much later, never
+    // sooner, than with the shipped coefficients.
+    let durations = |text: &str| -> Vec<Option<f64>> {
+        let v: serde_json::Value = serde_json::from_str(text).expect("JSON");
+        v["runs"]
+            .as_array()
+            .expect("runs array")
+            .iter()
+            .map(|r| r["duration_s"].as_f64())
+            .collect()
+    };
+    let (d0, d1) = (durations(&default_text), durations(&strict_text));
+    for (a, b) in d0.iter().zip(&d1) {
+        let a = a.expect("the shipped configuration merges");
+        assert!(b.is_none_or(|b| b > a + 5.0), "strict {b:?} vs default {a}");
+    }
     let strict_json: serde_json::Value = serde_json::from_str(&strict_text).expect("JSON");
     for r in strict_json["runs"].as_array().expect("runs array") {
-        assert!(r["duration_s"].is_null(), "no maneuver, no duration: {r}");
         assert_eq!(r["collisions"], 0, "waiting is not colliding: {r}");
     }
+
+    // The risk node's threshold is the one the planner applies: at 0 no posterior is below it.
+    let zero = temp_dir("zero");
+    let file = zero.join("zero.param.yaml");
+    std::fs::write(
+        &file,
+        "risk_assessment:\n  ros__parameters:\n    merge:\n      threshold: 0.0\n",
+    )
+    .expect("write param file");
+    let out = zero.join("out");
+    let o = experiment(&out, &["--risk-config", file.to_str().expect("utf-8 path")]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (zero_text, zero_done) = summary(&out);
     assert!(
-        strict_done.iter().all(|b| !*b),
-        "with prior log-odds of 60 on both sides every posterior is ~1, above the planner's 0.5, so the AV never merges: {strict_text}"
+        !zero_done.is_empty() && zero_done.iter().all(|b| !*b),
+        "threshold 0: never safe, never merged: {zero_text}"
     );
 }
 

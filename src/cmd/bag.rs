@@ -3,8 +3,9 @@
 //!
 //! - `bag info BAG [--json]`: topics, types, counts, start/end, duration; on a file cut short
 //!   (`kill -9`) it reads every complete chunk and says the file is truncated.
-//! - `bag play BAG [--rate R] [--topics T ...] [--loop] [--clock] [--delay S]`: republishes the
-//!   recorded CDR bytes over DDS with the recorded timing and each topic's recorded QoS.
+//! - `bag play BAG [--rate R] [--topics T ...] [--loop] [--clock] [--delay S]
+//!   [--wait-subscribers N]`: republishes the recorded CDR bytes over DDS with the recorded
+//!   timing and each topic's recorded QoS.
 //! - `bag rerisk BAG [--config FILE] [--tolerance T]`: the risk stage re-run offline on the
 //!   perception topic, compared with the recorded `MergeRisk` (see [`rerisk`]).
 //! - `bag export BAG --topic T --csv [-o FILE]`: one topic, decoded and flattened to columns.

@@ -5,20 +5,29 @@
 //! `DIR/summary.json`, `DIR/report.md` and the PNG figures. Seeds are `first-seed ..
 //! first-seed + seeds`. The same arguments give a byte-identical `summary.json`; the
 //! progress bar and the elapsed time go to stderr only.
+//!
+//! `--backend sumo` runs the human traffic (and the critical-gap calibration) on Eclipse
+//! SUMO instead of the built-in simulator; `--compare DIR` puts another run's
+//! `DIR/summary.json` (e.g. the other backend's) beside this one in `report.md`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
+use riskmerge_control::ControllerConfig;
+use riskmerge_experiment::compare::Comparison;
 use riskmerge_experiment::output::{write_all, write_summary};
 use riskmerge_experiment::report::ReportContext;
 use riskmerge_experiment::{
     ExperimentConfig, PerceptionKind, RunResult, Strategy, run_experiment, specs,
 };
+use riskmerge_params::{NodeConfig, load_node_config};
+use riskmerge_planner::PlannerConfig;
 use riskmerge_risk::RiskConfig;
-use riskmerge_sim::{Condition, ScenarioKind};
+use riskmerge_sim::sumo::SumoConfig;
+use riskmerge_sim::{BackendKind, Condition, ScenarioKind};
 
 use super::UsageError;
 
@@ -43,6 +52,12 @@ enum StrategyArg {
     Gap85,
     Ttc,
     All,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum BackendArg {
+    Builtin,
+    Sumo,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -79,6 +94,17 @@ pub struct ExperimentArgs {
     /// Where the Surroundings come from.
     #[arg(long, value_enum, default_value = "ground-truth")]
     perception: PerceptionArg,
+    /// Traffic simulator: the built-in one or Eclipse SUMO (`pip install eclipse-sumo`, or
+    /// SUMO_HOME / PATH).
+    #[arg(long, value_enum, default_value = "builtin")]
+    backend: BackendArg,
+    /// The `sumo` executable (default: search SUMO_HOME, the venv's eclipse-sumo, PATH).
+    #[arg(long, value_name = "FILE")]
+    sumo_binary: Option<PathBuf>,
+    /// Another experiment's output directory (or summary.json) to show side by side in
+    /// report.md (e.g. the built-in run next to the SUMO run).
+    #[arg(long, value_name = "DIR")]
+    compare: Option<PathBuf>,
     /// Write summary.json only (no report, no figures).
     #[arg(long)]
     summary_only: bool,
@@ -86,6 +112,14 @@ pub struct ExperimentArgs {
     /// defaults for the risk stage of every run.
     #[arg(long, value_name = "FILE")]
     risk_config: Option<PathBuf>,
+    /// ROS 2 parameter file for the planner node, applied over the shipped defaults
+    /// (scenario, strategy and lanes are still set per run), e.g. with
+    /// `merge.feasibility.enabled: false` for METHOD §7's strategies alone.
+    #[arg(long, value_name = "FILE")]
+    planner_config: Option<PathBuf>,
+    /// ROS 2 parameter file for the controller node, applied over the shipped defaults.
+    #[arg(long, value_name = "FILE")]
+    controller_config: Option<PathBuf>,
     /// TrueType font for the figures' text.
     #[arg(long, default_value = riskmerge_experiment::plots::DEFAULT_FONT)]
     font: PathBuf,
@@ -93,6 +127,15 @@ pub struct ExperimentArgs {
 
 fn usage(msg: String) -> anyhow::Error {
     anyhow::Error::new(UsageError(msg))
+}
+
+/// A node's configuration: its shipped defaults, then `path` (errors name file and key).
+fn node_config<C: NodeConfig + Default>(path: &Path, flag: &str) -> Result<C> {
+    let bad = |e: riskmerge_params::ParamError| usage(format!("{flag} {}: {e}", path.display()));
+    let defaults = riskmerge_params::to_param_yaml(C::NODE_NAME, &C::default()).map_err(bad)?;
+    load_node_config::<C, _>(Some((&defaults, "<shipped defaults>")), &[path], &[])
+        .map(|(c, _)| c)
+        .map_err(bad)
 }
 
 /// Runs the subcommand.
@@ -143,8 +186,31 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
             .map_err(|e| usage(format!("--risk-config {}: {e}", path.display())))?,
         None => RiskConfig::default(),
     };
+    let planner = match &args.planner_config {
+        Some(path) => node_config::<PlannerConfig>(path, "--planner-config")?,
+        None => PlannerConfig::default(),
+    };
+    let controller = match &args.controller_config {
+        Some(path) => node_config::<ControllerConfig>(path, "--controller-config")?,
+        None => ControllerConfig::default(),
+    };
+    let compare = match &args.compare {
+        Some(dir) => Some(Comparison::load(dir).map_err(|e| usage(e.to_string()))?),
+        None => None,
+    };
+    let mut sumo = SumoConfig::default();
+    if let Some(b) = &args.sumo_binary {
+        sumo.sumo_binary = b.display().to_string();
+    }
     let cfg = ExperimentConfig {
         risk,
+        planner,
+        controller,
+        backend: match args.backend {
+            BackendArg::Builtin => BackendKind::Builtin,
+            BackendArg::Sumo => BackendKind::Sumo,
+        },
+        sumo,
         perception: match args.perception {
             PerceptionArg::GroundTruth => PerceptionKind::GroundTruth,
             PerceptionArg::Sensors => PerceptionKind::Sensors,
@@ -178,6 +244,7 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
             PerceptionKind::GroundTruth => "ground-truth".into(),
             PerceptionKind::Sensors => "sensors".into(),
         },
+        compare,
     };
     if args.summary_only {
         write_summary(&args.out, &experiment.summary)?;

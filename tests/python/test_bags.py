@@ -12,6 +12,15 @@
 - kill -9: the recorder is killed mid-run; `riskmerge bag info` reads the truncated bag,
   `riskmerge bag recover` makes it a finished one that rosbags opens, and at most the chunk
   interval (plus the poll latency) of data before the kill is lost.
+- The suite recorded (launch-scripts/merge.sh, every node its own process, lockstep): the
+  bag, bare .mcap and directory, decodes completely with mcap-ros2-support and rosbags
+  (hashes checked); per topic the recorder's count equals what the suite published (steps + 1
+  per-step messages, the summary's events) and every DDS writer's samples are there from
+  sequence number 1 with no gap; the recorded Surroundings played (`bag play --clock`) into a
+  fresh `risk_assessment` give byte-identical MergeRisk, and `bag rerisk` finds no
+  difference; a real-time 50 Hz run and a raw-sensor run are recorded with nothing lost.
+- bags/samples/: each sample bag is <= 2 MB, complete, described by its README, and the risk
+  model still reproduces its posteriors (`bag rerisk`).
 
 Binaries are looked up in $RISKMERGE_BIN_DIR, then $CARGO_TARGET_DIR/debug, then
 <repo>/target/debug (`cargo build --workspace --bins`).
@@ -235,7 +244,11 @@ def test_live_recording_loses_nothing(tmp_path: Path) -> None:
     for name, ks in (('/risk/merge', merge), ('/clock', clock)):
         assert ks, f'nothing recorded on {name}'
         # Everything from the first received sample to the last published one, in order.
-        assert ks == list(range(ks[0], published)), (name, ks[:5], ks[-5:], published)
+        # The talker exits right after its last publish (it does not wait for the reader's
+        # acknowledgement), so a last sample lost on the wire is never repaired: only that
+        # one may be missing.
+        assert ks in (list(range(ks[0], published)), list(range(ks[0], published - 1))), (
+            name, ks[:5], ks[-5:], published)
         # Discovery takes a moment; the recorder must be listening within ~1 s.
         assert ks[0] < 50, (name, ks[0])
         assert final['counts'][name] == len(ks)
@@ -329,3 +342,274 @@ def test_play_republishes_with_timing_and_qos(tmp_path: Path) -> None:
     ratio = infos[1]['duration_ns'] / infos[0]['duration_ns']
     assert 0.4 < ratio < 0.6, ratio
     assert all(t['reliable'] for t in infos[1]['topics'])
+
+
+# ---------------------------------------------------------------------------------------
+# The whole suite recorded: launch-scripts/merge.sh (every node its own process, recorder
+# included), then the bag read back, counted against what was published, and replayed.
+
+MERGE = REPO / 'launch-scripts' / 'merge.sh'
+# One short lockstep merge (the AV merges ~10 s after it appears; about 500 steps).
+RUN = ['--condition', 'congested', '--seed', '1', '--warm-up', '20', '--duration', '40']
+# Topics sim_bridge publishes once per step (steps 0..=steps), and those the other nodes
+# publish once per input of such a step (risk, planner, controller): in lockstep each has
+# steps + 1 messages, plus at most one per resent step (a step unanswered for resend_s wall
+# seconds is published again, and answered again from the nodes' caches).
+PER_STEP = ['/clock', '/sim/ground_truth', '/perception/surroundings', '/risk/merge',
+            '/planner/state', '/control/command']
+
+
+def suite_env(domain_offset: int = 0) -> dict[str, str]:
+    env = dds_env(Path('.'))
+    env['ROS_DOMAIN_ID'] = str(int(env['ROS_DOMAIN_ID']) + domain_offset)
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env.pop('ROS_LOCALHOST_ONLY', None)
+    env.pop('ROS_STATIC_PEERS', None)
+    env['RISKMERGE_BIN_DIR'] = str(binary('sim_bridge').parent)
+    return env
+
+
+def run_recorded_merge(out: Path, name: str, form: str, clock: str, domain_offset: int,
+                       extra: tuple[str, ...] = ()) -> dict:
+    """Runs merge.sh with the recorder; returns summary, recorder report and bag path. Each
+    run gets its own domain (`domain_offset`): a previous run's participants stay in DDS
+    discovery until their leases expire, and their readers would count as subscribers."""
+    for n in ('sim_bridge', 'risk_assessment', 'planner', 'controller', 'recorder'):
+        binary(n)  # fail early, naming what is missing
+    logs = out / f'{name}.logs'
+    p = subprocess.run([MERGE, '--no-build', '--clock', clock, *RUN, *extra, '--bag-dir', out,
+                        '--bag-name', name, '--bag-form', form, '--log-dir', logs],
+                       env=suite_env(domain_offset), capture_output=True, text=True, timeout=300,
+                       start_new_session=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    summary = json.loads(next(ln for ln in p.stdout.splitlines()
+                              if ln.startswith('summary: '))[len('summary: '):])
+    bag_line = [ln for ln in p.stdout.splitlines() if ln.startswith('bag: ')]
+    report = json.loads((logs / 'recorder.out').read_text().strip().splitlines()[-1])
+    bag = Path(report['bag'])
+    assert bag_line == [f'bag: {bag}'], p.stdout
+    assert bag == (out / (f'{name}.mcap' if form == 'file' else name))
+    return {'summary': summary, 'report': report, 'bag': bag, 'logs': logs}
+
+
+@pytest.fixture(scope='module')
+def suite_bag(request, tmp_path_factory) -> dict:
+    """One recorded lockstep merge per bag form (`request.param`), shared by the tests."""
+    out = tmp_path_factory.mktemp(f'suite_{request.param}')
+    offset = {'directory': 2, 'file': 3}[request.param]
+    return run_recorded_merge(out, 'merge', request.param, 'lockstep', offset) | {
+        'form': request.param}
+
+
+def check_bare_with_rosbags(path: Path) -> Counter:
+    """rosbags reads a bare .mcap (AnyReader decodes every message with the schemas in the
+    file); it takes no type hash from a bare file, so the channels' `topic_type_hash` is
+    compared here with rosbags' RIHS01 of the .msg files."""
+    store = msg_typestore()
+    with path.open('rb') as f:
+        summary = make_reader(f).get_summary()
+    for channel in summary.channels.values():
+        schema = summary.schemas[channel.schema_id]
+        assert channel.metadata['topic_type_hash'] == store.hash_rihs01(schema.name), channel.topic
+    counts: Counter = Counter()
+    with AnyReader([path]) as reader:
+        for conn, _timestamp, raw in reader.messages():
+            reader.deserialize(raw, conn.msgtype)
+            counts[conn.topic] += 1
+    return counts
+
+
+def assert_nothing_lost(report: dict, summary: dict) -> None:
+    """Recorder counts against what the suite published (see PER_STEP) and against the DDS
+    writers' own sequence numbers (every writer's samples 1..last, none missing)."""
+    steps, events, resends = summary['steps'], summary['events'], summary['resends']
+    counts, writers = report['counts'], report['writers']
+    assert report['gaps'] == 0, writers
+    for topic, spans in writers.items():
+        for w in spans:
+            assert w['gaps'] == 0, (topic, w)
+    for topic in PER_STEP:
+        n = counts[topic]
+        if resends == 0:
+            assert n == steps + 1, (topic, n, steps)
+        else:
+            assert steps + 1 <= n <= steps + 1 + resends, (topic, n, steps, resends)
+        [w] = writers[topic]
+        assert (w['first'], w['last'], w['received']) == (1, n, n), (topic, w)
+    assert counts['/planner/events'] == events
+    assert counts['/sim/events'] == 2  # scenario start and end
+    [w] = writers['/sim/events']
+    assert (w['first'], w['last']) == (1, 2)
+
+
+BOTH_FORMS = pytest.mark.parametrize('suite_bag', ['directory', 'file'], indirect=True)
+
+
+@BOTH_FORMS
+def test_suite_bag_decodes_completely(suite_bag: dict) -> None:
+    bag, report = suite_bag['bag'], suite_bag['report']
+    decoded = decode_with_mcap_ros2(mcap_file(bag))  # every message, schemas from the file
+    recorded = {t: n for t, n in report['counts'].items() if n > 0}
+    assert {t: len(v) for t, v in decoded.items()} == recorded
+    if suite_bag['form'] == 'directory':
+        assert (bag / 'metadata.yaml').is_file()
+        assert dict(check_with_rosbags(bag)) == recorded
+    else:
+        assert bag.is_file() and bag.suffix == '.mcap'
+        assert dict(check_bare_with_rosbags(bag)) == recorded
+    info = json.loads(subprocess.run([binary('riskmerge'), 'bag', 'info', '--json', bag],
+                                     check=True, capture_output=True, text=True).stdout)
+    assert info['finished'] is True and info['form'] == suite_bag['form']
+    assert {t['topic']: t['count'] for t in info['topics']} == report['counts']
+    # Log times are sim time (use_sim_time): the first /clock of the run is the warm-up end.
+    clock = decoded['/clock']
+    assert clock[0].clock.sec == 20 and clock[0].clock.nanosec == 0
+    assert info['start_ns'] == 20_000_000_000
+    # Contents: one MergeRisk per Surroundings, same stamps, in order.
+    def stamps(msgs: list) -> list[tuple[int, int]]:
+        return [(m.header.stamp.sec, m.header.stamp.nanosec) for m in msgs]
+
+    assert stamps(decoded['/risk/merge']) == stamps(decoded['/perception/surroundings'])
+    assert any(m.state == 3 for m in decoded['/planner/state'])  # the AV merged
+
+
+@BOTH_FORMS
+def test_suite_bag_counts_equal_published(suite_bag: dict) -> None:
+    s = suite_bag['summary']
+    assert s['clock_mode'] == 'lockstep' and s['completed_run'] is True
+    assert s['steps'] > 300
+    assert_nothing_lost(suite_bag['report'], s)
+    log = (suite_bag['logs'] / 'recorder.log').read_text()
+    for topic in PER_STEP:
+        n = suite_bag['report']['counts'][topic]
+        assert f'recorded {n} message(s) on {topic} (1 writer(s); 0 lost' in log
+
+
+def raw_messages(bag: Path, topic: str) -> list[bytes]:
+    with mcap_file(bag).open('rb') as f:
+        return [m.data for _s, c, m in make_reader(f).iter_messages(topics=[topic])
+                if c.topic == topic]
+
+
+@pytest.mark.parametrize('suite_bag', ['directory'], indirect=True)
+def test_play_into_fresh_risk_assessment_reproduces_posteriors(suite_bag: dict,
+                                                                tmp_path: Path) -> None:
+    """The recorded Surroundings played into a new risk_assessment process: the MergeRisk it
+    publishes are byte-for-byte the recorded ones, and `bag rerisk` finds no difference.
+    The player waits for both readers of the topic (risk_assessment and the recorder)."""
+    bag = suite_bag['bag']
+    env = suite_env(domain_offset=6)  # a domain no other test of this module uses
+    cfg = REPO / 'config'
+    risk = subprocess.Popen(
+        [binary('risk_assessment'), '--ros-args', '--params-file', cfg / 'suite.param.yaml',
+         '--params-file', cfg / 'risk_assessment.param.yaml'],
+        env=env, stdout=subprocess.DEVNULL, stderr=(tmp_path / 'risk.log').open('w'))
+    rec = None
+    try:
+        rec = subprocess.Popen(
+            [binary('recorder'), '--ros-args', '-p', f'output_dir:={tmp_path}',
+             '-p', 'bag_name:=replay', '-p', 'use_sim_time:=true'],
+            env=env, stdout=subprocess.PIPE, stderr=(tmp_path / 'rec.log').open('w'), text=True)
+        assert rec.stdout.readline().startswith('bag: ')
+        play = subprocess.run(
+            [binary('riskmerge'), 'bag', 'play', bag, '--topics', '/perception/surroundings',
+             '--clock', '--rate', '5', '--wait-subscribers', '2', '--delay', '0.5'],
+            env=env, capture_output=True, text=True, timeout=120)
+        assert play.returncode == 0, play.stderr
+        time.sleep(0.5)
+        for p in (risk, rec):
+            p.send_signal(signal.SIGINT)
+        assert risk.wait(timeout=20) == 0, (tmp_path / 'risk.log').read_text()[-2000:]
+        out, _ = rec.communicate(timeout=30)
+        assert rec.returncode == 0, (tmp_path / 'rec.log').read_text()[-2000:]
+    finally:
+        for p in (risk, rec):
+            if p is not None and p.poll() is None:
+                p.kill()
+    played = json.loads(play.stdout.strip().splitlines()[-1])
+    n = suite_bag['report']['counts']['/perception/surroundings']
+    assert played == {'played': {'/perception/surroundings': n}, 'failures': 0}
+    report = json.loads(out.strip().splitlines()[-1])
+    assert report['gaps'] == 0
+    original = raw_messages(bag, '/risk/merge')
+    fresh = raw_messages(tmp_path / 'replay', '/risk/merge')
+    assert len(original) == n and len(fresh) == n, (len(original), len(fresh), n)
+    for k, (a, b) in enumerate(zip(original, fresh)):
+        assert a == b, f'MergeRisk #{k} differs'
+    # The offline re-run agrees on both bags: zero differences, every message matched.
+    for b in (bag, tmp_path / 'replay'):
+        r = subprocess.run([binary('riskmerge'), 'bag', 'rerisk', b],
+                           check=True, capture_output=True, text=True, timeout=120)
+        lines = r.stdout.strip().splitlines()
+        result = json.loads(lines[-1])
+        assert len(lines) == 1, lines[:10]  # no difference printed
+        assert result['differing'] == 0 and result['unmatched'] == 0, result
+        assert result['compared'] == n == result['recorded_risk_messages'], result
+
+
+def test_realtime_50hz_run_recorded_without_drops(tmp_path: Path) -> None:
+    """A real-time run (50 Hz, every topic): the recorder keeps up, nothing lost."""
+    r = run_recorded_merge(tmp_path, 'rt', 'directory', 'realtime', 4)
+    s = r['summary']
+    assert s['clock_mode'] == 'realtime' and s['completed_run'] is True
+    assert 0.9 < s['real_time_factor'] < 1.1, s['real_time_factor']
+    assert_nothing_lost(r['report'], s)
+    assert dict(check_with_rosbags(r['bag'])) == {
+        t: n for t, n in r['report']['counts'].items() if n > 0}
+
+
+SENSOR_TOPICS = ['/sensors/camera_left/lane_marking', '/sensors/camera_right/lane_marking',
+                 '/sensors/radar_front/tracks', '/sensors/radar_rear/tracks',
+                 '/sensors/radar_left/tracks', '/sensors/radar_right/tracks',
+                 '/sensors/gps/fix', '/sensors/odometry']
+
+
+def test_sensor_perception_run_records_every_topic_from_its_first_sample(tmp_path: Path) -> None:
+    """With the perception node and raw sensors, every topic of the run is in the bag, and
+    every writer's samples are there from its first (sequence number 1), none missing.
+    (/diagnostics is the exception allowed: nodes publish it once at start-up, volatile,
+    possibly before the recorder has matched them.)"""
+    r = run_recorded_merge(tmp_path, 'sensors', 'directory', 'lockstep', 5,
+                           ('--perception', 'sensors'))
+    s, report = r['summary'], r['report']
+    assert_nothing_lost(report, s)
+    for topic in SENSOR_TOPICS:
+        assert report['counts'][topic] > 50, (topic, report['counts'])
+    for topic, spans in report['writers'].items():
+        if topic == '/diagnostics':
+            continue
+        for w in spans:
+            assert w['first'] == 1 and w['gaps'] == 0, (topic, w)
+    assert dict(check_with_rosbags(r['bag'])) == {
+        t: n for t, n in report['counts'].items() if n > 0}
+
+
+# ---------------------------------------------------------------------------------------
+# bags/samples/ (launch-scripts/make_sample_bags.sh): small, complete, and golden for the
+# risk model.
+
+SAMPLES = REPO / 'bags' / 'samples'
+SAMPLE_NAMES = ['merge_uncongested', 'merge_near_congested', 'merge_congested']
+
+
+@pytest.mark.parametrize('name', SAMPLE_NAMES)
+def test_sample_bag_is_small_complete_and_rerisk_clean(name: str) -> None:
+    bag = SAMPLES / name
+    regen = 'regenerate with launch-scripts/make_sample_bags.sh'
+    assert (bag / 'metadata.yaml').is_file(), f'{bag} missing; {regen}'
+    size = sum(p.stat().st_size for p in bag.iterdir())
+    assert size <= 2 * 1024 * 1024, (name, size)
+    counts = dict(check_with_rosbags(bag))
+    for topic in PER_STEP:
+        assert counts[topic] > 300, (topic, counts)
+    assert counts['/sim/events'] == 2
+    readme = (SAMPLES / 'README.md').read_text()
+    section = readme.split(f'## `{name}/`', 1)[1].split('\n## ', 1)[0]
+    for topic, n in counts.items():
+        assert f'| `{topic}` |' in section and section.count(f'| {n} |') >= 1, (name, topic)
+    r = subprocess.run([binary('riskmerge'), 'bag', 'rerisk', bag],
+                       check=True, capture_output=True, text=True, timeout=120)
+    result = json.loads(r.stdout.strip().splitlines()[-1])
+    assert result['differing'] == 0 and result['unmatched'] == 0, (
+        f'the risk model no longer reproduces {name}: {r.stdout[-3000:]}; if intended, {regen}')
+    assert result['compared'] == counts['/risk/merge']

@@ -176,6 +176,19 @@ def stamp_key(h: Any) -> int:
     return h.stamp.sec * 1_000_000_000 + h.stamp.nanosec
 
 
+def control_deadlines(t_clock: dict[int, int], t_cmd: dict[int, int]) -> dict[str, Any]:
+    """Real-time control misses, from DDS source timestamps (ns) per stamp: step k's
+    `/control/command` must be written before sim_bridge writes step k+1 (`/clock` t_{k+1});
+    a later or missing command is a missed control step (sim_bridge holds the previous
+    command one more step)."""
+    ks = sorted(t_clock)
+    late = [k for k, n in zip(ks, ks[1:]) if k in t_cmd and t_cmd[k] >= t_clock[n]]
+    missing = [k for k in ks[:-1] if k not in t_cmd]
+    return {"steps": max(0, len(ks) - 1), "late": len(late), "missing": len(missing),
+            "missed": len(late) + len(missing),
+            "first_missed_s": [k * 1e-9 for k in sorted(late + missing)[:5]]}
+
+
 def test_cyclone_reads_risk_merge_of_a_realtime_run_and_ddsls_lists_topics():
     from cyclonedds.core import Policy, Qos
     from cyclonedds.sub import DataReader
@@ -189,6 +202,21 @@ def test_cyclone_reads_risk_merge_of_a_realtime_run_and_ddsls_lists_topics():
     risk_r = DataReader(dp, Topic(dp, "rt/risk/merge", dds.TYPES["riskmerge_msgs/MergeRisk"]), qos=qos)
     sur_r = DataReader(dp, Topic(dp, "rt/perception/surroundings",
                                  dds.TYPES["riskmerge_msgs/Surroundings"]), qos=qos)
+    clock_r = DataReader(dp, Topic(dp, "rt/clock", dds.TYPES["rosgraph_msgs/Clock"]), qos=qos)
+    cmd_r = DataReader(dp, Topic(dp, "rt/control/command",
+                                 dds.TYPES["ackermann_msgs/AckermannDriveStamped"]), qos=qos)
+    t_clock: dict[int, int] = {}
+    t_cmd: dict[int, int] = {}
+
+    def stamp_times() -> None:
+        for c in clock_r.take(N=500):
+            if hasattr(c, "clock"):
+                t_clock.setdefault(c.clock.sec * 1_000_000_000 + c.clock.nanosec,
+                                   c.sample_info.source_timestamp)
+        for c in cmd_r.take(N=500):
+            if hasattr(c, "header"):
+                t_cmd.setdefault(stamp_key(c.header), c.sample_info.source_timestamp)
+
     suite = subprocess.Popen([str(MERGE), "--no-build", "--no-record", "--clock", "realtime",
                               "--warm-up", "20", "--duration", "15", "--seed", "3"],
                              env=env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -197,6 +225,7 @@ def test_cyclone_reads_risk_merge_of_a_realtime_run_and_ddsls_lists_topics():
         wanted = {
             "rt/perception/surroundings": "riskmerge_msgs::msg::dds_::Surroundings_",
             "rt/risk/merge": "riskmerge_msgs::msg::dds_::MergeRisk_",
+            "rt/risk/lane_change": "riskmerge_msgs::msg::dds_::LaneChangeRisk_",
             "rt/planner/state": "riskmerge_msgs::msg::dds_::PlannerState_",
             "rt/planner/events": "riskmerge_msgs::msg::dds_::ManeuverEvent_",
             "rt/control/command": "ackermann_msgs::msg::dds_::AckermannDriveStamped_",
@@ -224,9 +253,11 @@ def test_cyclone_reads_risk_merge_of_a_realtime_run_and_ddsls_lists_topics():
         while suite.poll() is None and time.monotonic() < deadline:
             risks.extend(risk_r.take(N=500))
             surs.extend(sur_r.take(N=500))
-            time.sleep(0.05)
+            stamp_times()
+            time.sleep(0.01)
         risks.extend(risk_r.take(N=5000))
         surs.extend(sur_r.take(N=5000))
+        stamp_times()
         out, err = suite.communicate(timeout=60)
         assert suite.returncode == 0, out + err
     finally:
@@ -235,6 +266,14 @@ def test_cyclone_reads_risk_merge_of_a_realtime_run_and_ddsls_lists_topics():
             suite.communicate(timeout=30)
     summary = summary_of(out)
     assert summary["clock_mode"] == "realtime"
+    # The 50 Hz loop ran and the controller answered it. How many deadlines a run misses
+    # depends on the machine's load, so it is a benchmark figure (tests/python/bench_nodes.py
+    # --realtime-s 60), not asserted here; this only checks the counts are there and the
+    # controller closed the loop on (nearly) every step, counted from the DDS timestamps.
+    assert isinstance(summary["missed_steps"], int) and summary["missed_steps"] >= 0, summary
+    control = control_deadlines(t_clock, t_cmd)
+    assert control["steps"] >= 0.9 * summary["steps"], (control, summary["steps"])
+    assert control["missed"] <= 0.1 * control["steps"], control
     # Writers leaving show up as invalid samples (no data): skip them.
     risks = [r for r in risks if hasattr(r, "header")]
     surs = [s for s in surs if hasattr(s, "header")]
@@ -257,6 +296,111 @@ def test_cyclone_reads_risk_merge_of_a_realtime_run_and_ddsls_lists_topics():
         assert r.safe_to_merge == (r.lead.posterior < r.threshold and r.lag.posterior < r.threshold)
         checked += 1
     assert checked > 100, checked
+
+
+def msg_constants(package: str, name: str) -> dict[str, int]:
+    """The integer constants of a .msg file (`uint8 NAME=value`), read from the file."""
+    out = {}
+    for raw in dds.msg_path(package, name).read_text().splitlines():
+        line = raw.split("#", 1)[0].strip()
+        if "=" in line:
+            decl, value = line.split("=", 1)
+            out[decl.split()[-1]] = int(value)
+    return out
+
+
+def ttc(gap: float, v: float, a: float) -> float:
+    """METHOD §1, written independently: the smallest positive root of ½·a·t² + V·t − D = 0
+    (D = gap, V = closing speed, a = closing acceleration); 0 on overlap, ∞ if never."""
+    if gap <= 0.0:
+        return 0.0
+    if abs(a) < 1e-9:
+        return gap / v if v > 0.0 else math.inf
+    disc = v * v + 2.0 * a * gap
+    if disc < 0.0:
+        return math.inf
+    roots = [(-v + sgn * math.sqrt(disc)) / a for sgn in (1.0, -1.0)]
+    pos = [t for t in roots if t > 0.0]
+    return min(pos) if pos else math.inf
+
+
+def test_risk_assessment_publishes_the_lane_change_risk_the_planner_acts_on():
+    """Lockstep lane change (seed 1 changes lanes within seconds): `/risk/lane_change` comes
+    from risk_assessment (the planner no longer writes it) on the planner's optimisation
+    cycles; its TTCs and risk status equal a hand computation from the Surroundings of the
+    same stamp, and the cycle in which the planner starts the maneuver is the one whose
+    message says DECISION_START_MANEUVER."""
+    from cyclonedds.core import Policy, Qos
+    from cyclonedds.domain import DomainParticipant
+    from cyclonedds.sub import DataReader
+    from cyclonedds.topic import Topic
+    from cyclonedds.util import duration
+
+    qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.Volatile,
+              Policy.History.KeepAll, dds.XCDR1)
+    dp = DomainParticipant(DOMAIN_ID)
+    lcr = DataReader(dp, Topic(dp, "rt/risk/lane_change", dds.TYPES["riskmerge_msgs/LaneChangeRisk"]),
+                     qos=qos)
+    sur = DataReader(dp, Topic(dp, "rt/perception/surroundings",
+                               dds.TYPES["riskmerge_msgs/Surroundings"]), qos=qos)
+    evs = DataReader(dp, Topic(dp, "rt/planner/events", dds.TYPES["riskmerge_msgs/ManeuverEvent"]),
+                     qos=qos)
+    script = REPO / "launch-scripts" / "lane_change.sh"
+    suite = subprocess.Popen([str(script), "--no-build", "--no-record", "--clock", "lockstep",
+                              "--warm-up", "20", "--duration", "30", "--seed", "1"],
+                             env=env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+    got: dict[str, list] = {"lcr": [], "sur": [], "evs": []}
+    try:
+        deadline = time.monotonic() + 240
+        while suite.poll() is None and time.monotonic() < deadline:
+            for k, r in (("lcr", lcr), ("sur", sur), ("evs", evs)):
+                got[k].extend(m for m in r.take(N=1000) if hasattr(m, "header"))
+            time.sleep(0.01)
+        out, err = suite.communicate(timeout=60)
+        for k, r in (("lcr", lcr), ("sur", sur), ("evs", evs)):
+            got[k].extend(m for m in r.take(N=100000) if hasattr(m, "header"))
+    finally:
+        if suite.poll() is None:
+            os.killpg(suite.pid, signal.SIGINT)
+            suite.communicate(timeout=30)
+    assert suite.returncode == 0, out + err
+    assert summary_of(out)["final_state"] == 13, out  # lane change done
+    lc = msg_constants("riskmerge_msgs", "LaneChangeRisk")
+    ev = msg_constants("riskmerge_msgs", "ManeuverEvent")
+    by_stamp = {stamp_key(s.header): s for s in got["sur"]}
+    msgs = sorted(got["lcr"], key=lambda m: stamp_key(m.header))
+    assert msgs, "no /risk/lane_change message"
+    # One message per optimisation cycle (1 s apart) while selecting a gap / maneuvering.
+    stamps = [stamp_key(m.header) for m in msgs]
+    assert len(set(stamps)) == len(stamps)
+    for a, b in zip(stamps, stamps[1:]):
+        assert (b - a) % 1_000_000_000 == 0 or b - a < 1_000_000_000, (a, b)
+    checked = 0
+    for m in msgs:
+        s = by_stamp[stamp_key(m.header)]
+        v, a = s.ego_speed_mps, s.ego_accel_mps2
+        ahead = [ttc(o.gap_m, v - o.speed_mps, a - o.accel_mps2) for o in (s.lead, s.front) if o.present]
+        behind = [ttc(o.gap_m, o.speed_mps - v, o.accel_mps2 - a) for o in (s.lag, s.following)
+                  if o.present]
+        assert m.risk_status == any(t <= m.ttc_threshold_s for t in ahead + behind)
+        # A gap-selection cycle (also the one that starts the maneuver) reports the TTCs of
+        # the downstream gap unless the upstream one was chosen.
+        if m.decision != lc["DECISION_MANEUVER"] and m.selected_gap != lc["GAP_UPSTREAM"]:
+            lead = ttc(s.lead.gap_m, v - s.lead.speed_mps, a - s.lead.accel_mps2) if s.lead.present else math.inf
+            lag = ttc(s.lag.gap_m, s.lag.speed_mps - v, s.lag.accel_mps2 - a) if s.lag.present else math.inf
+            assert m.ttc_lead_finite == math.isfinite(lead) and m.ttc_lag_finite == math.isfinite(lag)
+            if math.isfinite(lead):
+                assert close(m.ttc_lead_s, lead, 1e-9), (m.ttc_lead_s, lead)
+            if math.isfinite(lag):
+                assert close(m.ttc_lag_s, lag, 1e-9), (m.ttc_lag_s, lag)
+            checked += 1
+    assert checked >= 1
+    starts = [stamp_key(e.header) for e in got["evs"] if e.event == ev["EVENT_MANEUVER_START"]]
+    assert len(starts) == 1, starts
+    decided = [stamp_key(m.header) for m in msgs if m.decision == lc["DECISION_START_MANEUVER"]]
+    assert decided == starts
+    assert any(m.stage == lc["STAGE_MANEUVERING"] for m in msgs if stamp_key(m.header) >= starts[0])
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])

@@ -7,20 +7,29 @@
 //! `calibration_s` simulated seconds. Every merge decided after the warm-up counts; a
 //! merge with no vehicle on a side (an unbounded gap) does not enter that side's
 //! percentiles. Percentiles interpolate linearly (numpy's default).
+//!
+//! The pass runs on the experiment's backend, so under `--backend sumo` the gaps are those
+//! SUMO's LC2013 ramp drivers accepted (recorded when a ramp vehicle's centre crosses from
+//! the merge lane into lane 1). The same pass measures the realised freeway flow at the
+//! upstream detector (veh/h/lane over lanes 1–3), reported beside the condition's demand.
 
 use riskmerge_planner::config::{CriticalGaps, GapPair};
-use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
-use serde::Serialize;
+use riskmerge_sim::{
+    BackendKind, Condition, EgoCommand, ScenarioConfig, ScenarioKind, open_backend,
+};
+use serde::{Deserialize, Serialize};
 
 use crate::error::ExperimentError;
 use crate::metrics::percentile;
 use crate::spec::ExperimentConfig;
 
 /// The critical gaps of one condition and the sample they came from.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Calibration {
     /// Condition.
     pub condition: Condition,
+    /// Traffic backend of the pass.
+    pub backend: BackendKind,
     /// The percentiles (m).
     pub gaps: CriticalGaps,
     /// Human merges recorded.
@@ -33,6 +42,18 @@ pub struct Calibration {
     pub seed: u64,
     /// Simulated time recorded after the warm-up (s).
     pub recorded_s: f64,
+    /// The condition's freeway demand (veh/h/lane).
+    pub demand_veh_h_per_lane: f64,
+    /// Realised mean freeway flow (lanes 1–3) at the upstream detector over the recorded
+    /// time (veh/h/lane).
+    pub realised_flow_veh_h_per_lane: f64,
+}
+
+impl Calibration {
+    /// Realised flow / demand.
+    pub fn flow_ratio(&self) -> f64 {
+        self.realised_flow_veh_h_per_lane / self.demand_veh_h_per_lane
+    }
 }
 
 /// Percentiles of accepted gaps; a side with no sample gets 0 m (always accepted).
@@ -61,9 +82,12 @@ pub fn calibrate(
         s.warm_up_s = w;
     }
     s.max_run_s = cfg.calibration_s;
-    let mut sim = Sim::new(&s, cfg.calibration_seed)?;
+    s.backend = cfg.backend;
+    s.sumo = cfg.sumo.clone();
+    let mut sim = open_backend(s.backend, &s, cfg.calibration_seed, &s.sumo)?;
+    sim.reset_detectors();
     let start = sim.time();
-    while !sim.step(&EgoCommand::default()).is_terminal() {}
+    while !sim.step(&EgoCommand::default())?.is_terminal() {}
     let accepted: Vec<_> = sim
         .accepted_gaps()
         .iter()
@@ -71,14 +95,21 @@ pub fn calibrate(
         .collect();
     let lead: Vec<f64> = accepted.iter().filter_map(|g| g.lead_gap).collect();
     let lag: Vec<f64> = accepted.iter().filter_map(|g| g.lag_gap).collect();
+    let flow = sim
+        .detector_counts()
+        .first()
+        .map_or(0.0, |r| r.mean_freeway_flow_veh_h());
     Ok(Calibration {
         condition,
+        backend: s.backend,
         gaps: critical_gaps(&lead, &lag),
         merges: accepted.len(),
         lead_samples: lead.len(),
         lag_samples: lag.len(),
         seed: cfg.calibration_seed,
         recorded_s: sim.time() - start,
+        demand_veh_h_per_lane: s.demand_per_lane(),
+        realised_flow_veh_h_per_lane: flow,
     })
 }
 

@@ -8,6 +8,10 @@ pub enum ExperimentError {
     /// The simulator rejected its configuration.
     #[error("simulator configuration: {0}")]
     Sim(#[from] riskmerge_sim::ConfigError),
+    /// The traffic backend could not start or failed during a run (e.g. no `sumo`
+    /// executable; the message says how to install it).
+    #[error("traffic backend: {0}")]
+    Backend(riskmerge_sim::BackendError),
     /// The planner rejected its configuration.
     #[error("planner configuration: {0}")]
     Planner(#[from] riskmerge_planner::ConfigError),
@@ -39,6 +43,14 @@ pub enum ExperimentError {
         /// The cause.
         source: std::io::Error,
     },
+    /// The `summary.json` to compare with could not be read.
+    #[error("--compare {path}: {message}")]
+    Compare {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        message: String,
+    },
     /// Drawing a plot failed.
     #[error("plot {path}: {message}")]
     Plot {
@@ -50,4 +62,12 @@ pub enum ExperimentError {
     /// A worker thread panicked (a defect, reported rather than hidden).
     #[error("a worker thread panicked while running {0}")]
     Worker(String),
+}
+
+// By hand, not `#[from]`: the backend's message is already part of this one, so it is not
+// also a `source` (error chains would print it twice).
+impl From<riskmerge_sim::BackendError> for ExperimentError {
+    fn from(e: riskmerge_sim::BackendError) -> Self {
+        ExperimentError::Backend(e)
+    }
 }

@@ -6,23 +6,28 @@
 //! the published figures. The nodes' own per-cycle logic runs here, on the very messages
 //! the DDS node suite exchanges, in lockstep at the simulator's 0.02 s step:
 //!
-//! `Sim` → [`source`] (`Surroundings`) → `riskmerge_risk::stage` (`MergeRisk`) →
+//! backend → [`source`] (`Surroundings`) → `riskmerge_risk::stage` (`MergeRisk`) →
 //! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → [`controller`]
-//! (`AckermannDriveStamped`) → `Sim`.
+//! (`AckermannDriveStamped`) → backend.
 //!
 //! - [`spec`]: strategies, run specifications, [`ExperimentConfig`];
-//! - [`run`]: one run; [`observe`]: what it measures; [`metrics`]: the §9 formulas;
+//! - [`run`]: one run on a `riskmerge_sim::TrafficBackend` (built-in or SUMO);
+//!   [`monitor`]: its measurements and result (shared with the `sim_bridge` node);
+//!   [`observe`]: what it measures; [`metrics`]: the §9 formulas;
 //! - [`calibration`]: critical gaps G50/G85 from the simulator's human merges;
 //! - [`parallel`]: all runs on worker threads; [`result`]: runs, aggregates, JSON;
-//! - [`report`] and [`plots`]: `report.md` and the PNG figures; [`output`] writes them.
+//! - [`report`] and [`plots`]: `report.md` and the PNG figures; [`output`] writes them;
+//!   [`compare`]: the built-in vs SUMO section (another run's `summary.json` beside this one).
 //!
 //! Nothing reads a clock or iterates a hash map: the same seeds give the same bytes.
 #![warn(missing_docs)]
 
 pub mod calibration;
+pub mod compare;
 pub mod controller;
 pub mod error;
 pub mod metrics;
+pub mod monitor;
 pub mod observe;
 pub mod output;
 pub mod parallel;

@@ -16,7 +16,7 @@
 
 use riskmerge_msgs::riskmerge_msgs::msg::ManeuverEvent;
 use riskmerge_risk::{Gipps, SurrogateSafety};
-use riskmerge_sim::{EGO_ID, Sim};
+use riskmerge_sim::{EGO_ID, TrafficBackend};
 
 use crate::metrics::follower_ttc;
 
@@ -98,7 +98,7 @@ impl Observer {
     }
 
     /// Samples the simulator's state of step `step` (after [`Observer::events`] of it).
-    pub fn sample(&mut self, sim: &Sim, step: u64) {
+    pub fn sample(&mut self, sim: &dyn TrafficBackend, step: u64) {
         if step.is_multiple_of(SPEED_EVERY) {
             self.sample_speed(sim);
         }
@@ -134,7 +134,7 @@ impl Observer {
         }
     }
 
-    fn sample_speed(&mut self, sim: &Sim) {
+    fn sample_speed(&mut self, sim: &dyn TrafficBackend) {
         let Some(ego) = sim.ego() else {
             return;
         };

@@ -2,7 +2,8 @@
 //!
 //! Work items are taken from a shared counter in a fixed order; each run depends only on
 //! its own specification (and its condition's critical gaps), so the results, once sorted,
-//! do not depend on the number of threads or their timing.
+//! do not depend on the number of threads or their timing. Each worker opens its runs'
+//! backend itself (a SUMO child process belongs to the thread that started it).
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -97,8 +98,11 @@ pub fn run_experiment(
         },
         on_run,
     )?;
+    let mut summary = summarise(runs, &gaps);
+    summary.backend = cfg.backend;
+    summary.calibrations = calibrations.clone();
     Ok(Experiment {
-        summary: summarise(runs, &gaps),
+        summary,
         calibrations,
     })
 }

@@ -4,6 +4,7 @@
 use std::fmt::Write as _;
 
 use crate::calibration::Calibration;
+use crate::compare::{Comparison, backend_label, render_comparison};
 use crate::result::{Aggregate, Summary};
 
 /// Published merge totals (Table 4.1, 4.1.3–4.1.4): strategy, TET, TIT, mean duration,
@@ -59,6 +60,8 @@ pub struct ReportContext {
     pub command: String,
     /// Perception source name.
     pub perception: String,
+    /// Another backend's results to show beside these (`--compare`).
+    pub compare: Option<Comparison>,
 }
 
 /// The report text.
@@ -67,14 +70,25 @@ pub fn render(summary: &Summary, calibrations: &[Calibration], ctx: &ReportConte
     let _ = writeln!(s, "# Experiment report\n");
     let _ = writeln!(
         s,
-        "Command: `riskmerge {}`; perception source: `{}`.",
-        ctx.command, ctx.perception
+        "Command: `riskmerge {}`; perception source: `{}`; traffic: {}.",
+        ctx.command,
+        ctx.perception,
+        backend_label(summary.backend)
     );
     let _ = writeln!(
         s,
         "Metrics as METHOD.md §9 defines them; aggregates as `summary.json` documents them (TET, TIT and collisions are totals over runs; margins and lag accelerations pool every sample).\n"
     );
     merge_section(&mut s, summary, calibrations);
+    if let Some(other) = &ctx.compare {
+        let ours = Comparison::of(summary);
+        let ours_first = ours.backend == riskmerge_sim::BackendKind::Builtin;
+        if ours_first {
+            render_comparison(&mut s, &ours, other);
+        } else {
+            render_comparison(&mut s, other, &ours);
+        }
+    }
     lane_change_section(&mut s, summary);
     safety_section(&mut s, summary);
     let _ = writeln!(s, "## Figures\n");
@@ -117,18 +131,18 @@ fn merge_section(s: &mut String, summary: &Summary, calibrations: &[Calibration]
     if !calibrations.is_empty() {
         let _ = writeln!(
             s,
-            "Critical gaps from the simulator's human merges (one traffic-only pass per condition):\n"
+            "Critical gaps from the simulator's human merges (one traffic-only pass per condition), and the realised freeway flow of that pass:\n"
         );
         let _ = writeln!(
             s,
-            "| condition | merges (lead/lag samples) | G50 lead | G50 lag | G85 lead | G85 lag |"
+            "| condition | merges (lead/lag samples) | G50 lead | G50 lag | G85 lead | G85 lag | realised / demand (veh/h/lane) |"
         );
-        let _ = writeln!(s, "|---|---|---|---|---|---|");
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|");
         for c in calibrations {
             let g = &c.gaps;
             let _ = writeln!(
                 s,
-                "| {} | {} ({}/{}) | {:.1} m | {:.1} m | {:.1} m | {:.1} m |",
+                "| {} | {} ({}/{}) | {:.1} m | {:.1} m | {:.1} m | {:.1} m | {:.0} / {:.0} ({:.3}) |",
                 c.condition.name(),
                 c.merges,
                 c.lead_samples,
@@ -136,7 +150,10 @@ fn merge_section(s: &mut String, summary: &Summary, calibrations: &[Calibration]
                 g.gap50.lead_m,
                 g.gap50.lag_m,
                 g.gap85.lead_m,
-                g.gap85.lag_m
+                g.gap85.lag_m,
+                c.realised_flow_veh_h_per_lane,
+                c.demand_veh_h_per_lane,
+                c.flow_ratio()
             );
         }
         let _ = writeln!(s);

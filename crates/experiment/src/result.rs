@@ -1,6 +1,8 @@
 //! Per-run results, aggregates and `summary.json`.
 //!
-//! `summary.json` is `{"runs": [...], "aggregates": [...]}`. Runs are sorted by scenario,
+//! `summary.json` is `{"backend": ..., "calibrations": [...], "runs": [...], "aggregates":
+//! [...]}`: the traffic backend (`builtin` / `sumo`), the critical-gap calibration passes
+//! (with the realised flow of each condition), the runs and the aggregates. Runs are sorted by scenario,
 //! condition, strategy and seed; a metric with no sample (e.g. no lead vehicle during the
 //! maneuver) is `null`. Aggregates are per (scenario, condition, strategy), plus, for the
 //! merge, one per strategy over all conditions (`"condition": "all"`, the dissertation's
@@ -12,9 +14,10 @@
 //! serde_json's shortest round-trip formatting, so the same runs give the same bytes.
 
 use riskmerge_planner::config::CriticalGaps;
-use riskmerge_sim::{Collision, Condition, ScenarioKind};
-use serde::Serialize;
+use riskmerge_sim::{BackendKind, Collision, Condition, ScenarioKind};
+use serde::{Deserialize, Serialize};
 
+use crate::calibration::Calibration;
 use crate::metrics::{HARD_BRAKE_MPS2, mean, min, share_below};
 use crate::spec::{RunSpec, Strategy, condition_rank, scenario_name, scenario_rank};
 
@@ -109,7 +112,7 @@ impl RunResult {
 }
 
 /// Metrics over the runs of one (scenario, condition, strategy).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Aggregate {
     /// Scenario.
     pub scenario: String,
@@ -154,6 +157,10 @@ pub struct Aggregate {
 /// `summary.json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
+    /// Traffic backend of every run.
+    pub backend: BackendKind,
+    /// Critical-gap calibration passes (merge gap strategies), with realised flows.
+    pub calibrations: Vec<Calibration>,
     /// Every run, sorted.
     pub runs: Vec<RunResult>,
     /// Aggregates, in report order.
@@ -211,7 +218,7 @@ fn aggregate(
 }
 
 /// Sorts the runs and computes the aggregates. `gaps` gives the critical gaps used per
-/// merge condition.
+/// merge condition. `backend` and `calibrations` are left for the caller to fill in.
 pub fn summarise(mut runs: Vec<RunResult>, gaps: &[(Condition, CriticalGaps)]) -> Summary {
     runs.sort_by_key(RunResult::sort_key);
     let mut aggregates = Vec::new();
@@ -244,7 +251,12 @@ pub fn summarise(mut runs: Vec<RunResult>, gaps: &[(Condition, CriticalGaps)]) -
             }
         }
     }
-    Summary { runs, aggregates }
+    Summary {
+        backend: BackendKind::Builtin,
+        calibrations: Vec::new(),
+        runs,
+        aggregates,
+    }
 }
 
 impl Summary {

@@ -1,21 +1,22 @@
 //! One run, in lockstep at the simulator's step (0.02 s):
-//! sim → perception source → risk stage → planner stage → controller stage → sim.
+//! sim → perception source → risk stage → planner stage → controller stage → sim, on the
+//! traffic backend of [`ExperimentConfig::backend`] (built-in or SUMO).
 //!
 //! Every stage sees exactly the messages a node would receive; the command reaches the
 //! simulator through `AckermannDriveStamped` (its `f32` fields), as over DDS.
 
-use riskmerge_msgs::riskmerge_msgs::msg::ManeuverEvent;
 use riskmerge_planner::config::{LaneChangeStrategy, MergeStrategy, Scenario};
 use riskmerge_planner::stage::{PlannerStage, StageConfig};
 use riskmerge_planner::{PlannerConfig, config::CriticalGaps};
 use riskmerge_risk::stage::{RiskStage, sec_to_stamp};
-use riskmerge_sim::{EgoCommand, EgoMission, ScenarioConfig, ScenarioKind, Sim, StepOutcome};
+use riskmerge_sim::{
+    EgoCommand, EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, open_backend,
+};
 
 use crate::controller::ControllerStage;
 use crate::error::ExperimentError;
-use crate::metrics::{HARD_BRAKE_MPS2, change_pct, mean, min, share_below};
-use crate::observe::{Observer, ObserverConfig};
-use crate::result::{RunDetail, RunResult};
+use crate::monitor::RunMonitor;
+use crate::result::RunResult;
 use crate::source::{GroundTruth, PerceptionSource, Sensors};
 
 /// Sensor-noise seed of a run: its traffic seed XOR this constant **[choice]**.
@@ -31,6 +32,8 @@ pub fn scenario_config(spec: &RunSpec, cfg: &ExperimentConfig) -> ScenarioConfig
     if let Some(m) = cfg.max_run_s {
         s.max_run_s = m;
     }
+    s.backend = cfg.backend;
+    s.sumo = cfg.sumo.clone();
     s
 }
 
@@ -71,17 +74,21 @@ pub fn planner_config(
     Ok(p)
 }
 
-/// Runs one specification to its end with the given critical gaps (merge gap strategies).
+/// Runs one specification to its end with the given critical gaps (merge gap strategies),
+/// on the backend `cfg.backend` (opened in the calling thread, which must be the one that
+/// steps it: a SUMO child dies with the thread that started it).
 pub fn run_one(
     spec: &RunSpec,
     cfg: &ExperimentConfig,
     gaps: Option<CriticalGaps>,
 ) -> Result<RunResult, ExperimentError> {
     let scfg = scenario_config(spec, cfg);
-    let mut sim = Sim::new(&scfg, spec.seed)?;
+    let mut sim = open_backend(scfg.backend, &scfg, spec.seed, &scfg.sumo)?;
     let mut source: Box<dyn PerceptionSource> = match cfg.perception {
         PerceptionKind::GroundTruth => Box::new(GroundTruth),
-        PerceptionKind::Sensors => Box::new(Sensors::new(&sim, spec.seed ^ SENSOR_NOISE_SEED)?),
+        PerceptionKind::Sensors => {
+            Box::new(Sensors::new(sim.as_ref(), spec.seed ^ SENSOR_NOISE_SEED)?)
+        }
     };
     let mission = sim.mission();
     let pcfg = planner_config(spec, &cfg.planner, &mission)?;
@@ -97,113 +104,33 @@ pub fn run_one(
     }
     let mut risk = RiskStage::new(cfg.risk.clone())?;
     let mut controller = ControllerStage::new(&cfg.controller, scfg.road.lane_width)?;
-    let (tau, dk) = match spec.kind {
-        ScenarioKind::Merge => (cfg.risk.merge.tau, cfg.risk.metrics.merge_step),
-        ScenarioKind::LaneChange => (cfg.risk.lane_change.tau, cfg.risk.metrics.lane_change_step),
-    };
-    let mut obs = Observer::new(ObserverConfig {
-        tau,
-        dk_steps: ((dk / scfg.dt).round() as u64).max(1),
-        dt: scfg.dt,
-        gipps: cfg.risk.metrics.gipps,
-        target_lane: mission.target_lane,
-        speed_zone_behind_m: cfg.speed_zone_behind_m,
-        speed_zone_ahead_m: cfg.speed_zone_ahead_m,
-        speed_window_s: cfg.speed_window_s,
-    });
-    let mut detail = RunDetail::new(*spec);
+    let mut monitor = RunMonitor::new(*spec, cfg, &scfg, &mission);
+    let mut final_state: u8;
     let mut step: u64 = 0;
     loop {
         let now = sim.time();
         let stamp = sec_to_stamp(now);
-        let s = source.surroundings(&sim, &stamp)?;
+        let s = source.surroundings(sim.as_ref(), &stamp)?;
         // A non-finite perception value skips this risk message (the planner then sees
         // the previous one age, as over DDS); ground truth is always finite.
         let r = risk.step(&s).ok();
         let p = planner.step(Some(&s), r.as_ref(), &stamp);
-        obs.events(step, now, &p.events);
-        obs.sample(&sim, step);
-        detail.note_events(&p.events);
+        monitor.events(step, now, &p.events);
+        monitor.sample(sim.as_ref(), step);
         let cmd = controller.step(&s, &p.state, &stamp);
-        detail.final_state = p.state.state;
-        if obs
-            .maneuver_end
-            .is_some_and(|t| now >= t + cfg.post_maneuver_s - 1e-9)
-        {
-            detail.outcome = "finished".to_string();
+        final_state = p.state.state;
+        if monitor.finished(now) {
             break;
         }
         let outcome = sim.step(&EgoCommand {
             accel: f64::from(cmd.drive.acceleration),
             steer: f64::from(cmd.drive.steering_angle),
-        });
+        })?;
         step += 1;
-        if outcome.is_terminal() {
-            detail.record_terminal(&outcome);
-            break;
-        }
-        if outcome == StepOutcome::InvalidCommand {
-            detail.outcome = "invalid command".to_string();
+        if outcome.is_terminal() || outcome == StepOutcome::InvalidCommand {
+            monitor.terminal(&outcome);
             break;
         }
     }
-    detail.outcome = format!("{} (planner state {})", detail.outcome, detail.final_state);
-    detail.sim_time_s = sim.time() - sim.run_start_time();
-    detail.steps = step;
-    Ok(finish(spec, obs, detail))
-}
-
-fn finish(spec: &RunSpec, obs: Observer, mut detail: RunDetail) -> RunResult {
-    let (before, after) = obs.speed_windows();
-    let duration = match (obs.prepare, obs.maneuver_end) {
-        (Some((_, a)), Some(b)) => Some(b - a),
-        _ => None,
-    };
-    let result = RunResult {
-        scenario: scenario_name(spec.kind).to_string(),
-        condition: spec.condition.name().to_string(),
-        strategy: spec.strategy.name().to_string(),
-        seed: spec.seed,
-        completed: obs.maneuver_end.is_some(),
-        collisions: u32::from(detail.collision.is_some()),
-        tet_s: obs.surrogate.tet,
-        tit: obs.surrogate.tit,
-        duration_s: duration,
-        min_lead_gap_margin_m: min(&obs.margins),
-        mean_lead_gap_margin_m: mean(&obs.margins),
-        lag_hard_brake_share: share_below(&obs.lag_accels, HARD_BRAKE_MPS2),
-        mean_lag_accel: mean(&obs.lag_accels),
-        target_lane_speed_change_pct: change_pct(&before, &after),
-        detail: RunDetail::default(),
-    };
-    detail.margins = obs.margins;
-    detail.lag_accels = obs.lag_accels;
-    RunResult { detail, ..result }
-}
-
-impl RunDetail {
-    fn note_events(&mut self, events: &[ManeuverEvent]) {
-        self.events += events.len() as u32;
-    }
-
-    fn record_terminal(&mut self, o: &StepOutcome) {
-        self.outcome = match o {
-            StepOutcome::Collision(c) => {
-                self.collision = Some(*c);
-                format!(
-                    "collision of vehicles {} and {} at t = {:.2} s",
-                    c.a, c.b, c.time
-                )
-            }
-            StepOutcome::EgoOffRoad { time, reason } => {
-                self.off_road = true;
-                format!("AV off road ({reason:?}) at t = {time:.2} s")
-            }
-            StepOutcome::EgoFinished { time } => {
-                format!("AV reached the road end at t = {time:.2} s")
-            }
-            StepOutcome::TimeLimit { time } => format!("time limit at t = {time:.2} s"),
-            StepOutcome::Running | StepOutcome::InvalidCommand => "running".to_string(),
-        };
-    }
+    Ok(monitor.finish(sim.as_ref(), final_state, step))
 }

@@ -22,21 +22,25 @@ use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::geometry_msgs::msg::Point;
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim::{EGO_ID, EgoState, Neighbor, Sim, VehicleSnapshot};
+use riskmerge_sim::{EGO_ID, EgoState, Neighbor, TrafficBackend, VehicleSnapshot};
 
 use crate::error::ExperimentError;
 
 /// Something that turns the simulator's state into the AV's `Surroundings`.
 pub trait PerceptionSource {
     /// The message describing the simulator's current state, stamped `stamp`.
-    fn surroundings(&mut self, sim: &Sim, stamp: &Time) -> Result<Surroundings, ExperimentError>;
+    fn surroundings(
+        &mut self,
+        sim: &dyn TrafficBackend,
+        stamp: &Time,
+    ) -> Result<Surroundings, ExperimentError>;
 }
 
 /// Surroundings taken exactly from the simulator's ground truth.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct GroundTruth;
 
-fn perceived(ego: &EgoState, n: Option<Neighbor>, sim: &Sim) -> PerceivedVehicle {
+fn perceived(ego: &EgoState, n: Option<Neighbor>, sim: &dyn TrafficBackend) -> PerceivedVehicle {
     let Some(n) = n else {
         return PerceivedVehicle::default();
     };
@@ -62,7 +66,12 @@ fn perceived(ego: &EgoState, n: Option<Neighbor>, sim: &Sim) -> PerceivedVehicle
 }
 
 /// The vehicle behind `lag` in `lane`, with its gap measured to the AV's rear bumper.
-fn lag2(sim: &Sim, ego: &EgoState, lag: Option<Neighbor>, lane: u8) -> Option<Neighbor> {
+fn lag2(
+    sim: &dyn TrafficBackend,
+    ego: &EgoState,
+    lag: Option<Neighbor>,
+    lane: u8,
+) -> Option<Neighbor> {
     let behind = sim.follower(lag?.id, lane)?;
     let v: VehicleSnapshot = sim.vehicle(behind.id)?;
     Some(Neighbor {
@@ -72,7 +81,11 @@ fn lag2(sim: &Sim, ego: &EgoState, lag: Option<Neighbor>, lane: u8) -> Option<Ne
 }
 
 impl PerceptionSource for GroundTruth {
-    fn surroundings(&mut self, sim: &Sim, stamp: &Time) -> Result<Surroundings, ExperimentError> {
+    fn surroundings(
+        &mut self,
+        sim: &dyn TrafficBackend,
+        stamp: &Time,
+    ) -> Result<Surroundings, ExperimentError> {
         let ego = sim.ego().ok_or(ExperimentError::NoEgo)?;
         let road = sim.road();
         let target = sim.mission().target_lane;
@@ -122,7 +135,7 @@ pub struct Sensors {
 impl Sensors {
     /// Sensors with their shipped configuration and noise seed `noise_seed`, perception
     /// with its shipped configuration and the map of `sim`'s road.
-    pub fn new(sim: &Sim, noise_seed: u64) -> Result<Self, ExperimentError> {
+    pub fn new(sim: &dyn TrafficBackend, noise_seed: u64) -> Result<Self, ExperimentError> {
         let sensors = riskmerge_sensors::SensorsConfig::default();
         let suite = riskmerge_sensors::SensorSuite::new(&sensors, noise_seed)
             .map_err(|e| ExperimentError::Perception(e.to_string()))?;
@@ -142,7 +155,11 @@ impl Sensors {
 }
 
 impl PerceptionSource for Sensors {
-    fn surroundings(&mut self, sim: &Sim, stamp: &Time) -> Result<Surroundings, ExperimentError> {
+    fn surroundings(
+        &mut self,
+        sim: &dyn TrafficBackend,
+        stamp: &Time,
+    ) -> Result<Surroundings, ExperimentError> {
         let t = riskmerge_risk::stage::stamp_to_sec(stamp);
         let frame = self.suite.step(&sim.vehicles(), sim.road(), t);
         let inputs =

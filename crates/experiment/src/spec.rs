@@ -3,7 +3,8 @@
 use riskmerge_control::ControllerConfig;
 use riskmerge_planner::PlannerConfig;
 use riskmerge_risk::RiskConfig;
-use riskmerge_sim::{Condition, ScenarioKind};
+use riskmerge_sim::sumo::SumoConfig;
+use riskmerge_sim::{BackendKind, Condition, ScenarioKind};
 use serde::{Deserialize, Serialize};
 
 /// A decision strategy of either scenario (4.1.2, 4.2.2).
@@ -122,6 +123,10 @@ pub struct ExperimentConfig {
     pub controller: ControllerConfig,
     /// Perception source.
     pub perception: PerceptionKind,
+    /// Traffic simulator of every run and calibration pass.
+    pub backend: BackendKind,
+    /// How to run SUMO (backend `sumo`).
+    pub sumo: SumoConfig,
     /// Traffic-only warm-up before the AV appears (s); `None` = the simulator's default.
     pub warm_up_s: Option<f64>,
     /// Run length limit after the AV appears (s); `None` = the simulator's default.
@@ -149,6 +154,8 @@ impl Default for ExperimentConfig {
             planner: PlannerConfig::default(),
             controller: ControllerConfig::default(),
             perception: PerceptionKind::GroundTruth,
+            backend: BackendKind::Builtin,
+            sumo: SumoConfig::default(),
             warm_up_s: None,
             max_run_s: None,
             post_maneuver_s: 5.0,

@@ -74,7 +74,15 @@ fn summary_json_has_exactly_the_issue_fields() {
     let e = run_experiment(&list, &cfg, 1, &|_| {}).unwrap();
     let v: serde_json::Value = serde_json::from_str(&e.summary.to_json()).unwrap();
     let top: Vec<&String> = v.as_object().unwrap().keys().collect();
-    assert_eq!(top, ["aggregates", "runs"]);
+    assert_eq!(top, ["aggregates", "backend", "calibrations", "runs"]);
+    // The traffic backend and the calibration pass (with the realised flow) it ran on.
+    assert_eq!(v["backend"], "builtin");
+    let cal = &v["calibrations"][0];
+    assert_eq!(cal["condition"], "uncongested");
+    assert_eq!(cal["backend"], "builtin");
+    assert_eq!(cal["demand_veh_h_per_lane"], 1200.0);
+    let flow = cal["realised_flow_veh_h_per_lane"].as_f64().unwrap();
+    assert!(flow > 0.0 && flow <= 1.2 * 1200.0, "{flow}");
     let run = v["runs"][0].as_object().unwrap();
     let mut keys: Vec<&str> = run.keys().map(String::as_str).collect();
     keys.sort_unstable();

@@ -33,6 +33,24 @@ pub(crate) struct SyntaxError {
     pub msg: String,
 }
 
+/// Deepest nesting of sequences and mappings accepted (parameter files are a few levels
+/// deep; the limit keeps the recursive walks over the tree, and dropping it, off the end
+/// of the stack).
+pub(crate) const MAX_DEPTH: usize = 64;
+
+/// Most nodes a text may expand to, aliases counted at their full size (a few lines of
+/// nested aliases, "billion laughs", would otherwise expand to gigabytes).
+pub(crate) const MAX_NODES: usize = 100_000;
+
+/// Nodes in the tree of `n` (itself included); recursion is bounded by [`MAX_DEPTH`].
+fn size(n: &Node) -> usize {
+    match &n.kind {
+        Kind::Scalar { .. } => 1,
+        Kind::Seq(items) => 1 + items.iter().map(size).sum::<usize>(),
+        Kind::Map(items) => 1 + items.iter().map(|(k, v)| size(k) + size(v)).sum::<usize>(),
+    }
+}
+
 enum Frame {
     Seq(usize, Vec<Node>, usize),
     Map(usize, Vec<(Node, Node)>, Option<Node>, usize),
@@ -59,7 +77,8 @@ pub(crate) fn parse(text: &str) -> Result<Vec<Node>, SyntaxError> {
     let mut parser = Parser::new_from_str(text);
     let mut docs = Vec::new();
     let mut stack: Vec<Frame> = Vec::new();
-    let mut anchors: HashMap<usize, Node> = HashMap::new();
+    let mut anchors: HashMap<usize, (Node, usize)> = HashMap::new();
+    let mut nodes = 0usize;
     loop {
         let (event, mark) = parser
             .next_token()
@@ -69,7 +88,18 @@ pub(crate) fn parse(text: &str) -> Result<Vec<Node>, SyntaxError> {
             Event::StreamEnd => break,
             Event::Nothing | Event::StreamStart | Event::DocumentStart | Event::DocumentEnd => None,
             Event::Alias(id) => match anchors.get(&id) {
-                Some(n) => Some((n.clone(), 0)),
+                Some((n, n_size)) => {
+                    // The alias stands for a copy; count it fully (the node itself is
+                    // counted once more below).
+                    nodes = nodes.saturating_add(n_size - 1);
+                    if nodes > MAX_NODES {
+                        return Err(syntax(
+                            mark,
+                            format!("aliases expand to more than {MAX_NODES} nodes"),
+                        ));
+                    }
+                    Some((n.clone(), 0))
+                }
                 None => return Err(syntax(mark, "alias to an unknown anchor")),
             },
             Event::Scalar(text, style, anchor, tag) => {
@@ -85,11 +115,23 @@ pub(crate) fn parse(text: &str) -> Result<Vec<Node>, SyntaxError> {
             }
             Event::SequenceStart(anchor, tag) => {
                 is_str_tag(&tag).map_err(|m| syntax(mark, m))?;
+                if stack.len() >= MAX_DEPTH {
+                    return Err(syntax(
+                        mark,
+                        format!("nesting deeper than {MAX_DEPTH} levels"),
+                    ));
+                }
                 stack.push(Frame::Seq(line, Vec::new(), anchor));
                 None
             }
             Event::MappingStart(anchor, tag) => {
                 is_str_tag(&tag).map_err(|m| syntax(mark, m))?;
+                if stack.len() >= MAX_DEPTH {
+                    return Err(syntax(
+                        mark,
+                        format!("nesting deeper than {MAX_DEPTH} levels"),
+                    ));
+                }
                 stack.push(Frame::Map(line, Vec::new(), None, anchor));
                 None
             }
@@ -115,8 +157,13 @@ pub(crate) fn parse(text: &str) -> Result<Vec<Node>, SyntaxError> {
             },
         };
         if let Some((node, anchor)) = finished {
+            nodes += 1;
+            if nodes > MAX_NODES {
+                return Err(syntax(mark, format!("more than {MAX_NODES} nodes")));
+            }
             if anchor != 0 {
-                anchors.insert(anchor, node.clone());
+                let n_size = size(&node);
+                anchors.insert(anchor, (node.clone(), n_size));
             }
             match stack.last_mut() {
                 None => docs.push(node),
@@ -167,6 +214,35 @@ mod tests {
             .collect();
         assert_eq!(quoted, [true, true, false]);
         assert!(parse("a: !!python/object 1\n").is_err());
+    }
+
+    #[test]
+    fn nested_aliases_cannot_expand_without_bound() {
+        // "Billion laughs": 9 levels of 10 aliases each would be 10^9 scalars.
+        let mut text = String::from("l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n");
+        for i in 1..10 {
+            let refs = vec![format!("*l{}", i - 1); 10].join(", ");
+            text.push_str(&format!("l{i}: &l{i} [{refs}]\n"));
+        }
+        let e = parse(&text).expect_err("must not expand");
+        assert!(e.msg.contains("more than 100000 nodes"), "{e:?}");
+        // The 4th level expands to 11111 nodes (10^4 scalars + 1111 sequences), which is fine.
+        let small: String = text.lines().take(4).map(|l| format!("{l}\n")).collect();
+        assert!(parse(&small).is_ok());
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        // yaml-rust2 stops at its own recursion limit (256 levels); ours is lower.
+        for depth in [100, 100_000] {
+            let deep = format!("a: {}{}\n", "[".repeat(depth), "]".repeat(depth));
+            let e = parse(&deep).expect_err("too deep");
+            assert_eq!(e.line, 1, "{e:?}");
+        }
+        let e = parse(&format!("a: {}{}\n", "[".repeat(100), "]".repeat(100))).unwrap_err();
+        assert!(e.msg.contains("nesting deeper than 64 levels"), "{e:?}");
+        let ok = format!("a: {}1{}\n", "[".repeat(62), "]".repeat(62));
+        assert!(parse(&ok).is_ok());
     }
 
     #[test]

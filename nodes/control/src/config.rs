@@ -80,7 +80,7 @@ impl Default for IdmConfig {
             delta: p.delta,
             max_decel: 8.0,
             invalid_input_decel: p.b_comf,
-            lane_end_stop_margin: 0.5,
+            lane_end_stop_margin: 12.0,
         }
     }
 }
@@ -194,12 +194,7 @@ impl IdmConfig {
             "in (0, idm.max_decel]",
         )?;
         let m = self.lane_end_stop_margin;
-        check(
-            "idm.lane_end_stop_margin",
-            m,
-            (0.0..=self.s0).contains(&m),
-            "in [0, idm.s0]",
-        )
+        check("idm.lane_end_stop_margin", m, m >= 0.0, ">= 0")
     }
 }
 

@@ -1,7 +1,8 @@
 //! Longitudinal controller: the Intelligent Driver Model (METHOD §5) against the front vehicle
 //! and, in a lane that ends, against a virtual standstill vehicle at the lane end.
 //!
-//! The virtual vehicle stands `s0 − lane_end_stop_margin` beyond the lane end, so IDM's
+//! The virtual vehicle stands `s0 − lane_end_stop_margin` beyond the lane end (before it when
+//! the margin exceeds s0, as shipped), so IDM's
 //! standstill gap s0 to it leaves the AV's front bumper `lane_end_stop_margin` before the end:
 //! an AV that never merges decelerates and stops just before the end of the merge lane. With a
 //! front vehicle as well, the smaller of the two accelerations is applied (the more restrictive

@@ -89,25 +89,31 @@ fn run_to_lane_end(v_start: f64, lane_length: f64) -> (f64, f64, f64) {
     (lane_length - front_bumper, v, min_remaining)
 }
 
+/// The shipped `idm.lane_end_stop_margin` (config/controller.param.yaml): the AV stops 12 m
+/// before the lane end, where a merge is still possible (the planner's feasibility gate needs
+/// 11 m of lane).
+const STOP_MARGIN: f64 = 12.0;
+
 #[test]
-fn stops_within_one_metre_before_merge_lane_end() {
+fn stops_within_half_a_metre_of_the_stop_point_before_merge_lane_end() {
+    let near_stop_point = |r: f64| (STOP_MARGIN - 0.5..=STOP_MARGIN + 0.5).contains(&r);
     // The 125 m merge lane, entered at ramp speeds up to the speed limit.
     for &v in &[5.0, 15.0, 25.0, 175.0 / 6.0] {
         let (remaining, v_end, min_remaining) = run_to_lane_end(v, 125.0);
         assert!(v_end < 1e-3, "v0 = {v}: still moving at {v_end}");
         assert!(
-            (0.0..=1.0).contains(&remaining),
+            near_stop_point(remaining),
             "v0 = {v}: stopped {remaining} m before the end"
         );
         assert!(
-            min_remaining >= 0.0,
-            "v0 = {v}: passed the end ({min_remaining})"
+            min_remaining >= STOP_MARGIN - 0.5,
+            "v0 = {v}: passed the stop point ({min_remaining})"
         );
     }
     // Starting at rest far from the end: creeps up and stops there too.
     let (remaining, v_end, _) = run_to_lane_end(0.0, 60.0);
     assert!(
-        v_end < 1e-3 && (0.0..=1.0).contains(&remaining),
+        v_end < 1e-3 && near_stop_point(remaining),
         "{remaining} {v_end}"
     );
 }
@@ -130,11 +136,12 @@ fn more_restrictive_leader_wins() {
     };
     let o = c.step(&lane_end_near);
     assert_eq!(o.limit, IdmLimit::LaneEnd);
-    // The virtual vehicle: standstill, s0 − margin = 1.5 m beyond the end.
+    // The virtual vehicle: standstill at s0 − margin = 2 − 12 = −10 m beyond the end, i.e.
+    // 10 m before it (shipped margin 12 m: a merge is still possible from standstill).
     let expected = IdmConfig::default().params().accel(
         20.0,
         Some(Leader {
-            gap: 41.5,
+            gap: 30.0,
             speed: 0.0,
         }),
     );

@@ -90,6 +90,10 @@ pub struct EgoSensors {
     pub gps_sd_m: f64,
     /// Odometry speed standard deviation (m/s).
     pub odometry_speed_sd_mps: f64,
+    /// Standard deviation of a camera's marking heading (rad).
+    pub camera_heading_sd_rad: f64,
+    /// Odometry yaw-rate standard deviation (rad/s).
+    pub odometry_yaw_rate_sd_radps: f64,
 }
 
 /// Filter tuning.
@@ -194,6 +198,8 @@ impl Default for PerceptionConfig {
                 heading_sd_rad: 0.004,
                 gps_sd_m: s.gps.horizontal_sd_m,
                 odometry_speed_sd_mps: s.odometry.speed_sd_mps,
+                camera_heading_sd_rad: s.camera_left.heading_sd_rad,
+                odometry_yaw_rate_sd_radps: s.odometry.yaw_rate_sd_radps,
             },
             filter: FilterConfig {
                 ego_jerk_psd: 1.0,
@@ -278,6 +284,16 @@ impl NodeConfig for PerceptionConfig {
                 "odometry_speed_sd_mps",
                 e.odometry_speed_sd_mps,
                 Range::closed(0.001, 10.0),
+            );
+            c.range(
+                "camera_heading_sd_rad",
+                e.camera_heading_sd_rad,
+                Range::closed(1e-5, 0.5),
+            );
+            c.range(
+                "odometry_yaw_rate_sd_radps",
+                e.odometry_yaw_rate_sd_radps,
+                Range::closed(1e-6, 1.0),
             );
         });
         c.group("filter", |c| {

@@ -2,20 +2,25 @@
 //!
 //! - Longitudinal: a constant-acceleration filter on the road-frame x of the AV centre,
 //!   updated with GPS x and odometry speed; gives x, speed and acceleration.
-//! - Lateral: a constant-velocity filter on the road-frame y, updated with GPS y and with
-//!   every detected lane marking: the marking lies `d = offset·cos(heading)` to the side of
-//!   the AV (perpendicular to the road), the map's marking nearest to `ŷ + d` is taken as the
-//!   one seen, and `y = y_marking − d` is the measurement (σ `camera_offset_sd_m`). So
-//!   cameras dominate when they see markings and GPS alone carries the estimate otherwise.
-//!   Because cameras pin y to *some* marking, a wrong lane (a first fix off by more than
-//!   half a lane) would persist; a running mean of the GPS lateral innovations (weight 0.1)
-//!   beyond 0.4 lane widths moves the estimate by whole lanes.
-//! - Heading relative to the lane: `−heading_rad` of the detected markings, smoothed
-//!   (weight 0.3 per detection); without any camera detection in the last second, the direction of
-//!   the filtered velocity `atan2(v_y, v_x)`.
+//! - Lateral: [`crate::lateral::LateralFilter`] on `[y, ψ]` (road-frame y of the centre,
+//!   heading relative to the road), predicted with the odometry yaw rate and the filtered
+//!   speed, updated with GPS y and with **both** camera lines: each detected marking gives
+//!   the heading `ψ = −heading_rad` (σ `camera_heading_sd_rad`) and a position: the marking
+//!   lies `d = offset·cos ψ` to the side of the AV (perpendicular to the road), the map's
+//!   marking nearest to `ŷ + d` is taken as the one seen, and `y = y_marking − d` is the
+//!   measurement (σ `camera_offset_sd_m`). So cameras dominate when they see markings and
+//!   GPS alone carries the estimate otherwise; between camera frames the heading follows
+//!   the measured yaw rate instead of being held (the lateral controller acts on it 50
+//!   times a second). Because cameras pin y to *some* marking, a wrong lane (a first fix
+//!   off by more than half a lane) would persist; a running mean of the GPS lateral
+//!   innovations (weight 0.1) beyond 0.4 lane widths moves the estimate by whole lanes.
+//! - Measurements of one instant are applied GPS, then odometry, then cameras (the
+//!   caller sorts them so): the first GPS fix starts the lateral filter and the cameras of
+//!   the same instant already refine it.
 
-use crate::config::{FilterConfig, MapConfig};
+use crate::config::{EgoSensors, FilterConfig, MapConfig};
 use crate::kalman::Kinematic;
+use crate::lateral::{LateralFilter, LateralNoise};
 
 /// The AV's estimated state at some instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -38,31 +43,63 @@ pub struct EgoEstimator {
     filter: FilterConfig,
     map: MapConfig,
     camera_var: f64,
+    heading_var: f64,
+    noise: LateralNoise,
     lon: Option<(Kinematic<3>, f64)>,
     x_known: bool,
-    lat: Option<(Kinematic<2>, f64)>,
-    heading: Option<(f64, f64)>,
+    lat: Option<LateralFilter>,
+    /// Heading of the last camera before the lateral filter started (rad).
+    first_heading: Option<f64>,
+    /// Last measured yaw rate and its stamp (rad/s, s).
+    yaw_rate: Option<(f64, f64)>,
     gps_bias: f64,
 }
 
-const HEADING_CAMERA_TIMEOUT_S: f64 = 1.0;
-/// Weight of a new camera heading in the smoothed heading.
-const HEADING_GAIN: f64 = 0.3;
+/// A yaw rate older than this is not used for prediction (s).
+const YAW_RATE_TIMEOUT_S: f64 = 0.2;
+/// Initial heading standard deviation without a camera heading (rad).
+const INITIAL_HEADING_SD: f64 = 0.05;
 /// Weight of a new GPS lateral innovation in its running mean (≈ 10 fixes).
 const BIAS_GAIN: f64 = 0.1;
 
 impl EgoEstimator {
     /// An estimator with no state yet.
-    pub fn new(filter: &FilterConfig, map: &MapConfig, camera_offset_sd_m: f64) -> Self {
+    pub fn new(filter: &FilterConfig, map: &MapConfig, sensors: &EgoSensors) -> Self {
         EgoEstimator {
             filter: filter.clone(),
             map: map.clone(),
-            camera_var: camera_offset_sd_m * camera_offset_sd_m,
+            camera_var: sensors.camera_offset_sd_m.powi(2),
+            heading_var: sensors.camera_heading_sd_rad.powi(2),
+            noise: LateralNoise {
+                y_psd: filter.ego_lateral_psd,
+                yaw_rate_sd: sensors.odometry_yaw_rate_sd_radps,
+            },
             lon: None,
             x_known: false,
             lat: None,
-            heading: None,
+            first_heading: None,
+            yaw_rate: None,
             gps_bias: 0.0,
+        }
+    }
+
+    /// The filtered speed (0 before any longitudinal measurement).
+    fn speed(&self) -> f64 {
+        self.lon.as_ref().map_or(0.0, |(f, _)| f.x[1])
+    }
+
+    /// The yaw rate to predict with up to `t`: the last measured one while fresh.
+    fn rate_at(&self, t: f64) -> Option<f64> {
+        self.yaw_rate
+            .filter(|(_, tr)| t - tr <= YAW_RATE_TIMEOUT_S)
+            .map(|(r, _)| r)
+    }
+
+    /// Predicts the lateral filter to `t`.
+    fn lat_to(&mut self, t: f64) {
+        let (v, r, noise) = (self.speed(), self.rate_at(t), self.noise);
+        if let Some(lat) = self.lat.as_mut() {
+            lat.predict(t, v, r, &noise);
         }
     }
 
@@ -87,12 +124,15 @@ impl EgoEstimator {
             f.p[(0, 0)] = var;
         }
         self.x_known = true;
-        let q = self.filter.ego_lateral_psd;
-        let (lat, lt) = self
-            .lat
-            .get_or_insert_with(|| (Kinematic::new([y, 0.0], [1.0, 1.0], q), t));
-        lat.predict(t - *lt);
-        *lt = lt.max(t);
+        self.lat_to(t);
+        let psi0 = self.first_heading;
+        let lat = self.lat.get_or_insert_with(|| {
+            let sd = var.sqrt();
+            match psi0 {
+                Some(h) => LateralFilter::new(t, y, h, [sd, 0.01]),
+                None => LateralFilter::new(t, y, 0.0, [sd, INITIAL_HEADING_SD]),
+            }
+        });
         // Lane lock-in guard: cameras pin y to a marking of the map, so a wrong first guess
         // of the lane would persist. The smoothed GPS innovation reveals it; beyond 0.4
         // lane widths the estimate is moved by whole lanes.
@@ -107,10 +147,16 @@ impl EgoEstimator {
         self.guard();
     }
 
-    /// An odometry speed with variance `var`.
-    pub fn odometry(&mut self, t: f64, speed: f64, var: f64) {
+    /// An odometry speed and yaw rate with speed variance `var`. The yaw rate is the
+    /// heading change over the interval ending at `t`, so the lateral filter is carried
+    /// to `t` with it.
+    pub fn odometry(&mut self, t: f64, speed: f64, yaw_rate: f64, var: f64) {
         let f = self.lon_at(t, [0.0, speed, 0.0], [1e4, 1.0, 5.0]);
         f.update(1, speed, var);
+        if yaw_rate.is_finite() {
+            self.yaw_rate = Some((yaw_rate, t));
+        }
+        self.lat_to(t);
         self.guard();
     }
 
@@ -118,23 +164,22 @@ impl EgoEstimator {
     /// the AV (as `LaneMarking`).
     pub fn camera(&mut self, t: f64, offset: f64, heading: f64) {
         let psi = -heading;
-        self.heading = Some(match self.heading {
-            Some((h, _)) => (h + HEADING_GAIN * (psi - h), t),
-            None => (psi, t),
-        });
-        let Some((lat, lt)) = self.lat.as_mut() else {
+        self.lat_to(t);
+        let heading_var = self.heading_var;
+        let camera_var = self.camera_var;
+        let Some(lat) = self.lat.as_mut() else {
+            self.first_heading = Some(psi);
             return;
         };
-        lat.predict(t - *lt);
-        *lt = lt.max(t);
+        lat.update(1, psi, heading_var);
         let w = self.map.lane_width_m;
-        let d = offset * heading.cos();
+        let d = offset * lat.x[1].cos();
         let lo = f64::from(self.map.lowest_lane) - 1.0;
         let hi = f64::from(self.map.highest_lane);
         let b = ((lat.x[0] + d) / w - 0.5).round().clamp(lo, hi);
         let z = (b + 0.5) * w - d;
         if (z - lat.x[0]).abs() <= 0.5 * w {
-            lat.update(0, z, self.camera_var);
+            lat.update(0, z, camera_var);
         }
         self.guard();
     }
@@ -145,7 +190,7 @@ impl EgoEstimator {
             self.lon = None;
             self.x_known = false;
         }
-        if self.lat.as_ref().is_some_and(|(f, _)| !f.is_finite()) {
+        if self.lat.as_ref().is_some_and(|f| !f.is_finite()) {
             self.lat = None;
         }
     }
@@ -162,18 +207,11 @@ impl EgoEstimator {
             out.accel = f.x[2];
             vx = f.x[1];
         }
-        let mut vy = 0.0;
-        if let Some((f, t)) = self.lat {
-            let mut f = f;
-            f.predict(now - t);
-            out.y = Some(f.x[0]);
-            vy = f.x[1];
+        if let Some(f) = self.lat {
+            let (y, psi) = f.at(now, vx, self.rate_at(now));
+            out.y = Some(y);
+            out.heading = psi;
         }
-        out.heading = match self.heading {
-            Some((h, t)) if now - t <= HEADING_CAMERA_TIMEOUT_S => h,
-            _ if vx > 1.0 => vy.atan2(vx),
-            _ => 0.0,
-        };
         out
     }
 }
@@ -185,7 +223,9 @@ mod tests {
 
     fn estimator() -> EgoEstimator {
         let c = PerceptionConfig::default();
-        EgoEstimator::new(&c.filter, &c.map, 0.05)
+        let mut sensors = c.ego_sensors.clone();
+        sensors.camera_offset_sd_m = 0.05;
+        EgoEstimator::new(&c.filter, &c.map, &sensors)
     }
 
     /// The AV at y = 4.0 (lane 1, 0.3 m left of its centre 3.7): the left marking (5.55) is

@@ -12,7 +12,7 @@
 //!   stale, oversized track lists) and rejected with a counted [`Reason`];
 //! - [`intake`]: accepted messages → road-frame measurements;
 //! - [`ego`]: the AV's longitudinal (GPS + odometry, constant-acceleration Kalman) and
-//!   lateral (GPS + cameras against the map's markings) state;
+//!   lateral (GPS + cameras against the map's markings, odometry yaw rate: [`lateral`]) state;
 //! - [`tracker`]: radar tracks fused over the four radars and over time (gated global
 //!   nearest neighbour, constant-acceleration relative filter, so accelerations come from
 //!   the track history), aged out when unseen;
@@ -28,6 +28,7 @@ mod error;
 pub mod inputs;
 pub mod intake;
 pub mod kalman;
+pub mod lateral;
 mod perception;
 pub mod rejections;
 pub mod roles;

@@ -30,8 +30,19 @@ const RADAR0: usize = 4;
 #[derive(Debug, Clone, Copy)]
 enum EgoMeas {
     Gps { x: f64, y: f64, var: f64 },
-    Odometry { speed: f64 },
+    Odometry { speed: f64, yaw_rate: f64 },
     Camera { offset: f64, heading: f64 },
+}
+
+impl EgoMeas {
+    /// Order of application among measurements of one instant.
+    fn rank(&self) -> u8 {
+        match self {
+            EgoMeas::Gps { .. } => 0,
+            EgoMeas::Odometry { .. } => 1,
+            EgoMeas::Camera { .. } => 2,
+        }
+    }
 }
 
 /// Perception of one AV.
@@ -45,7 +56,17 @@ pub struct Perception {
     last_now: Option<f64>,
     last_output: Surroundings,
     rejections: Rejections,
+    /// Accepted scans per radar (saturating), for [`Perception::surroundings_known`].
+    radar_scans: [u32; 4],
+    /// Stamp of the first accepted ego measurement.
+    first_ego: Option<f64>,
+    /// Latched once the neighbours are known (see [`Perception::surroundings_known`]).
+    known: bool,
 }
+
+/// At start-up the neighbours count as known at the latest this long after the first ego
+/// measurement, even with no radar or with tentative tracks left (s) **[choice]**.
+const START_UP_MAX_S: f64 = 1.0;
 
 impl Perception {
     /// Perception with `cfg` (validated).
@@ -53,7 +74,7 @@ impl Perception {
         riskmerge_sensors::first_violation(&cfg)?;
         Ok(Perception {
             frame: LocalFrame::new(&cfg.origin),
-            ego: EgoEstimator::new(&cfg.filter, &cfg.map, cfg.ego_sensors.camera_offset_sd_m),
+            ego: EgoEstimator::new(&cfg.filter, &cfg.map, &cfg.ego_sensors),
             tracker: Tracker::new(&cfg.tracker, &cfg.filter),
             last_stamp: [f64::NEG_INFINITY; RADAR0 + 4],
             last_now: None,
@@ -62,6 +83,9 @@ impl Perception {
                 ..Surroundings::default()
             },
             rejections: Rejections::default(),
+            radar_scans: [0; 4],
+            first_ego: None,
+            known: false,
             cfg,
         })
     }
@@ -104,18 +128,27 @@ impl Perception {
         }
         self.last_now = Some(now);
         let mut ego_meas = self.collect_ego(inputs, now);
-        ego_meas.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if self.first_ego.is_none() {
+            self.first_ego = ego_meas.iter().map(|(t, _)| *t).reduce(f64::min);
+        }
+        // In time order; at one instant GPS, then odometry, then cameras (see `ego`).
+        ego_meas.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.rank().cmp(&b.1.rank())));
         let var_odo = self.cfg.ego_sensors.odometry_speed_sd_mps.powi(2);
         for (t, m) in ego_meas {
             match m {
                 EgoMeas::Gps { x, y, var } => self.ego.gps(t, x, y, var),
-                EgoMeas::Odometry { speed } => self.ego.odometry(t, speed, var_odo),
+                EgoMeas::Odometry { speed, yaw_rate } => {
+                    self.ego.odometry(t, speed, yaw_rate, var_odo)
+                }
                 EgoMeas::Camera { offset, heading } => self.ego.camera(t, offset, heading),
             }
         }
         let mut radar: Vec<(f64, usize, &RadarTracks)> = Vec::new();
         for msg in &inputs.radars {
             if let Some((t, k)) = self.accept_radar(msg, now) {
+                if let Some(n) = self.radar_scans.get_mut(k) {
+                    *n = n.saturating_add(1);
+                }
                 radar.push((t, k, msg));
             }
         }
@@ -125,9 +158,37 @@ impl Perception {
             self.tracker.process(t, &dets);
         }
         self.tracker.prune(now);
+        self.update_known(now);
         let out = self.output(inputs, now);
         self.last_output = out.clone();
         out
+    }
+
+    /// Whether the neighbours can be reported. At start-up "no vehicle" only means "not
+    /// confirmed yet", and a planner reading an empty target lane could start a maneuver
+    /// into traffic, so until then the output has `lane_index = -1` (unknown; the planner
+    /// and the controller fail safe on it). Known, once and for all, when every radar that
+    /// has reported delivered `tracker.confirm_hits` scans and no track is tentative any
+    /// more (every vehicle in view has been confirmed), or [`START_UP_MAX_S`] after the
+    /// first ego measurement (no radar, or clutter keeping a track tentative).
+    pub fn surroundings_known(&self) -> bool {
+        self.known
+    }
+
+    fn update_known(&mut self, now: f64) {
+        if self.known {
+            return;
+        }
+        let need = self.cfg.tracker.confirm_hits;
+        let reported: Vec<u32> = self
+            .radar_scans
+            .iter()
+            .copied()
+            .filter(|n| *n > 0)
+            .collect();
+        let scanned = !reported.is_empty() && reported.iter().all(|n| *n >= need);
+        let late = self.first_ego.is_some_and(|t0| now - t0 >= START_UP_MAX_S);
+        self.known = late || (scanned && self.tracker.tentative() == 0);
     }
 
     /// Check the common header of a message of stream `k`; on success its stamp (s).
@@ -242,6 +303,7 @@ impl Perception {
                     t,
                     EgoMeas::Odometry {
                         speed: o.twist.linear.x,
+                        yaw_rate: o.twist.angular.z,
                     },
                 ));
             }
@@ -302,6 +364,9 @@ impl Perception {
             heading_error_rad: finite_or_zero(e.heading),
             ..Surroundings::default()
         };
+        if !self.known {
+            return out;
+        }
         let Some(y) = e.y.filter(|y| y.is_finite()) else {
             return out;
         };

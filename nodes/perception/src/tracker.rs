@@ -242,6 +242,14 @@ impl Tracker {
         self.tracks.retain(|tr| now - tr.last_seen <= max);
     }
 
+    /// Number of live tracks not yet confirmed (fewer than `confirm_hits` updates).
+    pub fn tentative(&self) -> usize {
+        self.tracks
+            .iter()
+            .filter(|tr| tr.hits < self.cfg.confirm_hits)
+            .count()
+    }
+
     /// The confirmed tracks predicted to `now`.
     pub fn confirmed(&self, now: f64) -> Vec<TrackEstimate> {
         self.tracks

@@ -19,7 +19,7 @@ use crate::lane_change::ProblemParams;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("planner parameter `{key}` = {value} is out of range (allowed: {allowed})")]
 pub struct ConfigError {
-    /// Dotted key, e.g. `merge.risk_threshold`.
+    /// Dotted key, e.g. `lane_change.risk_threshold`.
     pub key: String,
     /// The offending value.
     pub value: String,
@@ -99,8 +99,6 @@ pub struct SettleConfig {
 pub struct MergeConfig {
     /// Strategy evaluated each decision cycle in State 2.
     pub strategy: MergeStrategy,
-    /// Risk strategy: merge when both posteriors are < this.
-    pub risk_threshold: f64,
     /// Lane index of the on-ramp merge (acceleration) lane.
     pub merge_lane: u32,
     /// Lane index of the freeway lane to merge into.
@@ -110,6 +108,26 @@ pub struct MergeConfig {
     pub zone_length_m: f64,
     /// Critical gaps of the gap-based strategies.
     pub critical_gaps: CriticalGaps,
+    /// Kinematic feasibility gate on every strategy's "safe" ([`crate::merge::feasibility`]).
+    pub feasibility: FeasibilityConfig,
+}
+
+/// The kinematic feasibility gate of the merge ([choice], not in METHOD.md; see
+/// [`crate::merge::feasibility`]). A merge the strategy calls safe starts only if the AV
+/// can stop closing on the lead, the lag vehicle can stop closing on the AV, both with at
+/// most `max_decel_mps2` and keeping `min_gap_m`, and at least `min_lane_left_m` of merge
+/// lane is left ahead of the AV's front bumper.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FeasibilityConfig {
+    /// Whether the gate applies (false = METHOD.md §7's strategies alone).
+    pub enabled: bool,
+    /// Deceleration the AV (lead side) and the lag vehicle (lag side) may need (m/s², > 0).
+    pub max_decel_mps2: f64,
+    /// Gap that must remain once the speeds are equal (m, >= 0).
+    pub min_gap_m: f64,
+    /// Merge lane that must be left ahead of the AV's front bumper (m, >= 0).
+    pub min_lane_left_m: f64,
 }
 
 /// What makes the AV decide to change lanes (t0): a slower front vehicle close ahead.
@@ -275,11 +293,24 @@ impl PlannerConfig {
         )?;
         check("settle.hold_s", s.hold_s, s.hold_s >= 0.0, nonneg)?;
         let unit = "[0, 1]";
+        let f = &m.feasibility;
         check(
-            "merge.risk_threshold",
-            m.risk_threshold,
-            (0.0..=1.0).contains(&m.risk_threshold),
-            unit,
+            "merge.feasibility.max_decel_mps2",
+            f.max_decel_mps2,
+            f.max_decel_mps2 > 0.0,
+            pos,
+        )?;
+        check(
+            "merge.feasibility.min_gap_m",
+            f.min_gap_m,
+            f.min_gap_m >= 0.0,
+            nonneg,
+        )?;
+        check(
+            "merge.feasibility.min_lane_left_m",
+            f.min_lane_left_m,
+            f.min_lane_left_m >= 0.0,
+            nonneg,
         )?;
         check(
             "merge.zone_length_m",
@@ -373,7 +404,7 @@ mod tests {
     fn defaults_are_valid_and_method_values() {
         let c = PlannerConfig::default();
         assert_eq!(c.validate(), Ok(()));
-        assert_eq!(c.merge.risk_threshold, 0.5);
+        assert!(c.merge.feasibility.enabled);
         assert_eq!(c.lane_change.risk_threshold, 0.40);
         assert_eq!(c.lane_change.ttc_threshold_s, 3.0);
         assert_eq!(c.lane_change.optimisation_period_s, 1.0);
@@ -383,10 +414,10 @@ mod tests {
     #[test]
     fn errors_name_the_key() {
         let mut c = PlannerConfig::default();
-        c.merge.risk_threshold = 1.5;
+        c.merge.feasibility.max_decel_mps2 = 0.0;
         let e = c.validate().unwrap_err();
-        assert_eq!(e.key, "merge.risk_threshold");
-        assert!(e.to_string().contains("[0, 1]"));
+        assert_eq!(e.key, "merge.feasibility.max_decel_mps2");
+        assert!(e.to_string().contains("> 0"));
         let c = PlannerConfig {
             decision_period_s: f64::NAN,
             ..PlannerConfig::default()
@@ -399,7 +430,7 @@ mod tests {
 
     #[test]
     fn shipped_file_parses_and_errors_name_key_and_line() {
-        let bad = DEFAULT_PARAM_FILE.replace("risk_threshold: 0.5 ", "risk_treshold: 0.5 ");
+        let bad = DEFAULT_PARAM_FILE.replace("risk_threshold: 0.40 ", "risk_treshold: 0.40 ");
         assert_ne!(bad, DEFAULT_PARAM_FILE);
         let e = PlannerConfig::from_param_text(&bad, "x.yaml")
             .unwrap_err()

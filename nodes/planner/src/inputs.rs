@@ -81,13 +81,16 @@ pub struct SideRisk {
     pub posterior: f64,
 }
 
-/// The merge posteriors for both sides.
+/// The merge posteriors for both sides, with the risk node's threshold.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MergeRisk {
     /// Lead side.
     pub lead: SideRisk,
     /// Lag side.
     pub lag: SideRisk,
+    /// Risk threshold the posteriors are compared against (risk_assessment's
+    /// `merge.threshold`, 0.5 in the dissertation): one setting, owned by the risk node.
+    pub threshold: f64,
 }
 
 /// Everything the planner reads in one step: the latest value of each stream, or `None`
@@ -162,6 +165,10 @@ impl Validate for MergeRisk {
                 (!(0.0..=1.0).contains(&s.posterior))
                     .then(|| format!("{who}.posterior = {} is not in [0, 1]", s.posterior))
             })
+            .or_else(|| {
+                (!(0.0..=1.0).contains(&self.threshold))
+                    .then(|| format!("risk.threshold = {} is not in [0, 1]", self.threshold))
+            })
     }
 }
 
@@ -208,6 +215,7 @@ mod tests {
         MergeRisk {
             lead: side,
             lag: side,
+            threshold: 0.5,
         }
     }
 
@@ -225,5 +233,9 @@ mod tests {
         let bad = Stamped::new(10.0, risk(f64::NAN));
         let e = fresh("risk", Some(&bad), 10.0, 0.6).unwrap_err();
         assert!(e.contains("risk.lead.posterior"), "{e}");
+        let mut t = risk(0.1);
+        t.threshold = f64::NAN;
+        let e = fresh("risk", Some(&Stamped::new(10.0, t)), 10.0, 0.6).unwrap_err();
+        assert!(e.contains("risk.threshold"), "{e}");
     }
 }

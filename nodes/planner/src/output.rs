@@ -130,6 +130,9 @@ pub struct MergeDecision {
     pub lead_threshold: f64,
     /// Threshold compared against (risk threshold, or critical lag gap).
     pub lag_threshold: f64,
+    /// Set when the strategy said safe but the feasibility gate
+    /// ([`crate::merge::feasibility`]) held the merge back: why. `safe` is then false.
+    pub infeasible: Option<crate::merge::feasibility::Infeasible>,
 }
 
 /// The lane-change module's evaluation in one cycle.

@@ -165,6 +165,7 @@ impl PlannerStage {
                 MergeRisk {
                     lead: side(&r.lead),
                     lag: side(&r.lag),
+                    threshold: r.threshold,
                 },
             )
         });

@@ -66,6 +66,7 @@ fn inputs(rng: &mut ChaCha8Rng, now: f64, lanes: (u32, u32)) -> PlannerInputs {
     let risk = MergeRisk {
         lead: side(rng),
         lag: side(rng),
+        threshold: value(rng, 0.0, 1.0),
     };
     PlannerInputs {
         ego: rng

@@ -33,6 +33,7 @@ fn risk(lead: f64, lag: f64) -> MergeRisk {
             seen: true,
             posterior: lag,
         },
+        threshold: 0.5,
     }
 }
 
@@ -50,9 +51,11 @@ fn gaps(lead: f64, lag: f64) -> Surroundings {
     }
 }
 
+/// METHOD §7's FSM alone (the feasibility gate off; `feasibility_gate_*` tests it).
 fn planner(strategy: MergeStrategy) -> Planner {
     let mut cfg = PlannerConfig::default();
     cfg.merge.strategy = strategy;
+    cfg.merge.feasibility.enabled = false;
     Planner::new(cfg).expect("valid config")
 }
 
@@ -318,4 +321,70 @@ fn invalid_config_is_rejected_with_its_key() {
     cfg.merge.target_lane = cfg.merge.merge_lane;
     let e = Planner::new(cfg).unwrap_err();
     assert_eq!(e.key, "merge.target_lane");
+}
+
+#[test]
+fn feasibility_gate_holds_safe_merges_that_cannot_be_driven() {
+    let mut cfg = PlannerConfig::default();
+    cfg.merge.strategy = MergeStrategy::Risk;
+    assert!(cfg.merge.feasibility.enabled, "on by default");
+    let f = cfg.merge.feasibility;
+    let mut p = Planner::new(cfg).expect("valid config");
+    let safe = Some((0.0, risk(0.1, 0.1)));
+    // AV 20 m/s behind a lead at 8 m/s: closing 12 m/s needs 144 / (2·4.6) + 2 = 17.65 m.
+    let closing = |gap_m| Surroundings {
+        lead: Some(Neighbour {
+            gap_m,
+            speed_mps: 8.0,
+            accel_mps2: 0.0,
+            length_m: 5.0,
+        }),
+        ..Surroundings::default()
+    };
+    let need = 144.0 / (2.0 * f.max_decel_mps2) + f.min_gap_m;
+    let e = ego(0, Some(100.0), 0.0);
+    let rows = [
+        Row {
+            events: &[PrepareStart],
+            fail_safe: Some("surroundings: missing"), // the gate needs them for `risk` too
+            ..row(0.0, e, safe, Prepare)
+        },
+        Row {
+            around: Some((0.0, closing(need - 0.01))),
+            ..row(0.2, e, safe, Prepare)
+        },
+        Row {
+            around: Some((0.0, Surroundings::default())),
+            ..row(
+                0.4,
+                ego(0, Some(f.min_lane_left_m - 0.1), 0.0),
+                safe,
+                Prepare,
+            )
+        },
+        Row {
+            around: Some((0.0, closing(need + 0.01))),
+            events: &[ManeuverStart],
+            ..row(0.6, e, safe, Perform)
+        },
+    ];
+    let outs = run(&mut p, &rows);
+    let Some(DecisionRecord::Merge(d)) = outs[1].decisions.first() else {
+        panic!("no merge decision")
+    };
+    assert!(!d.safe && d.infeasible.is_some(), "{d:?}");
+    assert!(
+        outs[1].reason.contains("not feasible: lead gap"),
+        "{}",
+        outs[1].reason
+    );
+    assert!(
+        outs[2].reason.contains("merge lane left"),
+        "{}",
+        outs[2].reason
+    );
+    let Some(DecisionRecord::Merge(d)) = outs[3].decisions.first() else {
+        panic!("no merge decision")
+    };
+    assert!(d.safe && d.infeasible.is_none(), "{d:?}");
 }

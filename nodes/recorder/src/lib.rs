@@ -19,6 +19,7 @@
 //! - [`recover`]: rewrite a truncated file into a finished one.
 //! - [`export`] + [`flatten`]: one topic to CSV via the generated `riskmerge_msgs` types.
 //! - [`config`]: the recorder node's parameters; [`naming`]: timestamped bag names.
+//! - [`sequence`]: loss accounting from the DDS writers' sequence numbers.
 //!
 //! # Writing and reading back
 //!
@@ -50,6 +51,7 @@ pub mod naming;
 pub mod qos;
 pub mod reader;
 pub mod recover;
+pub mod sequence;
 pub mod writer;
 
 pub use bag::{BagForm, BagInfo, TopicInfo, info};

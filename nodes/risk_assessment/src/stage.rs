@@ -26,7 +26,7 @@ use riskmerge_msgs::riskmerge_msgs::msg::{
 use riskmerge_msgs::std_msgs::msg::Header;
 
 use crate::config::RiskConfig;
-use crate::error::RiskError;
+use crate::error::{RiskError, finite};
 use crate::model::{RiskModel, SideRisk};
 use crate::posterior::PosteriorRule;
 use crate::prior::{MergeLagInputs, MergeLeadInputs};
@@ -84,12 +84,14 @@ impl RiskStage {
         let cfg = self.model.config();
         let tau = cfg.merge.tau;
         let eps = cfg.ttc.accel_epsilon;
+        // The AV's own state enters both sides and the message even when no vehicle is seen.
         let remaining = if s.remaining_distance_valid {
-            s.remaining_distance_m
+            finite("Remaining_Distance", s.remaining_distance_m)?
         } else {
             0.0
         };
-        let (v, a) = (s.ego_speed_mps, s.ego_accel_mps2);
+        let v = finite("Speed_Merge", s.ego_speed_mps)?;
+        let a = finite("Acce_Merge", s.ego_accel_mps2)?;
         let lead_in = s.lead.present.then_some(MergeLeadInputs {
             acce_merge: a,
             remaining_distance: remaining,
@@ -223,6 +225,52 @@ mod tests {
             lag: vehicle(30.0, 22.0, 0.0),
             ..Surroundings::default()
         }
+    }
+
+    #[test]
+    fn non_finite_ego_state_is_an_error_even_with_no_vehicle_seen() {
+        let empty = Surroundings {
+            lead: PerceivedVehicle::default(),
+            lag: PerceivedVehicle::default(),
+            ..scene()
+        };
+        let mut st = RiskStage::new(RiskConfig::default()).unwrap();
+        assert!(st.step(&empty).is_ok());
+        for (name, bad) in [
+            (
+                "Speed_Merge",
+                Surroundings {
+                    ego_speed_mps: f64::NAN,
+                    ..empty.clone()
+                },
+            ),
+            (
+                "Acce_Merge",
+                Surroundings {
+                    ego_accel_mps2: f64::INFINITY,
+                    ..empty.clone()
+                },
+            ),
+            (
+                "Remaining_Distance",
+                Surroundings {
+                    remaining_distance_m: f64::NEG_INFINITY,
+                    ..empty.clone()
+                },
+            ),
+        ] {
+            match st.step(&bad) {
+                Err(RiskError::NonFinite { input, .. }) => assert_eq!(input, name),
+                other => panic!("{name}: {other:?}"),
+            }
+        }
+        // An invalid remaining distance is not read.
+        let unread = Surroundings {
+            remaining_distance_valid: false,
+            remaining_distance_m: f64::NAN,
+            ..empty
+        };
+        assert!(st.step(&unread).is_ok());
     }
 
     #[test]

@@ -96,6 +96,10 @@ pub trait TrafficBackend {
     fn detector_counts(&self) -> Vec<DetectorReading>;
     /// Restart the detectors' counts now.
     fn reset_detectors(&mut self);
+    /// The process id of the external simulator, if one runs (SUMO's `sumo`).
+    fn process_id(&self) -> Option<u32> {
+        None
+    }
 }
 
 macro_rules! delegate_queries {
@@ -165,6 +169,9 @@ impl TrafficBackend for SumoSim {
     fn step(&mut self, cmd: &EgoCommand) -> Result<StepOutcome, BackendError> {
         Ok(SumoSim::step(self, cmd)?)
     }
+    fn process_id(&self) -> Option<u32> {
+        Some(self.sumo_pid())
+    }
     delegate_queries!(SumoSim);
 }
 
@@ -207,6 +214,7 @@ mod tests {
         let mut dynb = open_backend(BackendKind::Builtin, &cfg, 4, &cfg.sumo)
             .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(dynb.kind(), BackendKind::Builtin);
+        assert_eq!(dynb.process_id(), None);
         let cmd = EgoCommand {
             accel: 0.5,
             steer: 0.01,

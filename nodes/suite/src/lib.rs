@@ -21,14 +21,18 @@
 //!   new input with the newest of their other inputs.
 //!
 //! Modules: [`topics`] (names and QoS), [`suite_params`] (parameter loading and the shared
-//! `suite.*` parameters), [`wait`] (blocking waits on several subscriptions with a
-//! timeout), [`lockstep`] (stamp bookkeeping), [`monitor`] (the run's metrics in
-//! `sim_bridge`, as the experiment runner computes them).
+//! `suite.*` parameters), [`gaps`] (the gap strategies' critical gaps, calibrated as
+//! `riskmerge experiment` does), [`planning`] (the run's planner configuration),
+//! [`lane_change_risk`] (the risk node's `/risk/lane_change`), [`wait`] (blocking waits on
+//! several subscriptions with a timeout), [`lockstep`] (stamp bookkeeping), [`monitor`]
+//! (the run's metrics in `sim_bridge`, as the experiment runner computes them).
 #![warn(missing_docs)]
 
+pub mod gaps;
+pub mod lane_change_risk;
 pub mod lockstep;
 pub mod monitor;
-pub mod pacing;
+pub mod planning;
 pub mod runtime;
 pub mod suite_params;
 pub mod topics;

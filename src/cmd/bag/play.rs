@@ -33,9 +33,17 @@ pub struct PlayArgs {
     /// Publish /clock with the recorded log times.
     #[arg(long)]
     clock: bool,
-    /// Seconds to wait after creating the publishers, so subscribers can match.
+    /// Seconds to wait after creating the publishers (and after --wait-subscribers), so
+    /// subscribers can match.
     #[arg(long, default_value_t = 1.0)]
     delay: f64,
+    /// Before playing, wait until every played topic has at least N subscribers in the DDS
+    /// graph (at most --wait-timeout seconds; fails if they do not appear).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    wait_subscribers: usize,
+    /// Limit of --wait-subscribers, seconds.
+    #[arg(long, default_value_t = 30.0)]
+    wait_timeout: f64,
     /// Node name of the player.
     #[arg(long, default_value = "riskmerge_bag_player")]
     node_name: String,
@@ -67,6 +75,9 @@ pub fn run(a: PlayArgs) -> anyhow::Result<()> {
     }
     if !(a.delay.is_finite() && a.delay >= 0.0) {
         return Err(UsageError(format!("--delay {}: must be >= 0", a.delay)).into());
+    }
+    if !(a.wait_timeout.is_finite() && a.wait_timeout >= 0.0) {
+        return Err(UsageError(format!("--wait-timeout {}: must be >= 0", a.wait_timeout)).into());
     }
     let files = resolve(&a.bag).map_err(|e| UsageError(e.to_string()))?;
     let info = riskmerge_recorder::info(&a.bag).map_err(|e| UsageError(e.to_string()))?;
@@ -102,6 +113,25 @@ pub fn run(a: PlayArgs) -> anyhow::Result<()> {
         a.bag.display(),
         a.rate
     );
+    if a.wait_subscribers > 0 {
+        let timeout = Duration::from_secs_f64(a.wait_timeout);
+        for (topic, p) in &pubs {
+            let ok = node.wait_until(
+                |n| n.subscription_count(p.topic()),
+                a.wait_subscribers,
+                timeout,
+                &shutdown,
+            );
+            if !ok && !shutdown.is_requested() {
+                anyhow::bail!(
+                    "--wait-subscribers {}: {topic} has {} subscriber(s) after {} s",
+                    a.wait_subscribers,
+                    node.subscription_count(p.topic()),
+                    a.wait_timeout
+                );
+            }
+        }
+    }
     shutdown.wait_timeout(Duration::from_secs_f64(a.delay));
     let mut counts: BTreeMap<String, u64> = BTreeMap::new();
     let mut failures = 0u64;

@@ -7,6 +7,7 @@ use std::io::{Read, Write};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 use anyhow::{Context, Result, anyhow};
+use riskmerge_numcsv::{ByteRecord, CsvError, NumericCsv};
 use riskmerge_risk::RiskModel;
 
 use super::{Job, usage};
@@ -69,27 +70,19 @@ fn push_field(out: &mut Vec<u8>, field: &[u8]) {
     }
 }
 
-fn csv_error(name: &str, e: csv::Error) -> anyhow::Error {
-    let line = e
-        .position()
-        .map(|p| format!(":{}", p.line()))
-        .unwrap_or_default();
-    match e.into_kind() {
-        csv::ErrorKind::Io(io) => {
-            anyhow::Error::new(io).context(format!("{name}{line}: read error"))
-        }
-        csv::ErrorKind::UnequalLengths {
-            expected_len, len, ..
-        } => usage(format!(
-            "{name}{line}: row has {len} fields, the header has {expected_len}"
-        )),
-        other => usage(format!("{name}{line}: invalid CSV: {other:?}")),
+/// A reader error as the CLI reports it: a read failure is an I/O error (exit 1), any
+/// fault of the input's content a usage error (exit 2).
+fn csv_error(e: CsvError) -> anyhow::Error {
+    if e.is_io() {
+        anyhow::Error::new(e)
+    } else {
+        usage(e.to_string())
     }
 }
 
 /// Rows read and evaluated, waiting to be written.
 struct Chunk {
-    records: Vec<csv::ByteRecord>,
+    records: Vec<ByteRecord>,
     results: Vec<f64>,
     len: usize,
 }
@@ -97,7 +90,7 @@ struct Chunk {
 impl Chunk {
     fn new(outputs: usize) -> Self {
         Self {
-            records: vec![csv::ByteRecord::new(); CHUNK],
+            records: vec![ByteRecord::new(); CHUNK],
             results: vec![0.0; CHUNK * outputs],
             len: 0,
         }
@@ -113,26 +106,9 @@ pub(super) fn stream<R: Read + Send>(
     input: R,
     mut output: impl Write,
 ) -> Result<()> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .from_reader(input);
-    let header = rdr.byte_headers().map_err(|e| csv_error(name, e))?.clone();
-    let columns: Vec<String> = header
-        .iter()
-        .map(|h| String::from_utf8_lossy(h).trim().to_owned())
-        .collect();
-    let mut index = Vec::with_capacity(job.inputs().len());
-    for want in job.inputs() {
-        match columns.iter().position(|c| c == want) {
-            Some(i) => index.push(i),
-            None => {
-                return Err(usage(format!(
-                    "{name}:1: missing column `{want}` (the header has: {})",
-                    columns.join(", ")
-                )));
-            }
-        }
-    }
+    let rdr = NumericCsv::new(name, input, job.inputs()).map_err(csv_error)?;
+    let header = rdr.header().clone();
+    let columns = rdr.columns().to_vec();
     let mut out: Vec<u8> = Vec::with_capacity(256);
     for (i, h) in header.iter().enumerate() {
         if i > 0 {
@@ -162,8 +138,7 @@ pub(super) fn stream<R: Read + Send>(
     let (full_tx, full_rx) = sync_channel::<Result<Chunk>>(4);
     let (empty_tx, empty_rx) = sync_channel::<Chunk>(8);
     std::thread::scope(|s| {
-        let index = &index;
-        let producer = s.spawn(move || produce(job, model, name, rdr, index, &full_tx, &empty_rx));
+        let producer = s.spawn(move || produce(job, model, name, rdr, &full_tx, &empty_rx));
         let written = consume(job, full_rx, &empty_tx, &mut output);
         let produced = producer
             .join()
@@ -178,37 +153,29 @@ fn produce<R: Read>(
     job: Job,
     model: &RiskModel,
     name: &str,
-    mut rdr: csv::Reader<R>,
-    index: &[usize],
+    mut rdr: NumericCsv<R>,
     full: &SyncSender<Result<Chunk>>,
     empty: &Receiver<Chunk>,
 ) {
     let n_out = job.outputs().len();
-    let mut values = vec![0.0; index.len()];
+    let mut values = vec![0.0; job.inputs().len()];
     loop {
         let mut chunk = empty.try_recv().unwrap_or_else(|_| Chunk::new(n_out));
         chunk.len = 0;
         let mut failure = None;
         while chunk.len < CHUNK {
             let i = chunk.len;
-            match rdr.read_byte_record(&mut chunk.records[i]) {
-                Ok(true) => {}
-                Ok(false) => break,
+            let line = match rdr.read_row(&mut chunk.records[i], &mut values) {
+                Ok(Some(line)) => line,
+                Ok(None) => break,
                 Err(e) => {
-                    failure = Some(csv_error(name, e));
+                    failure = Some(csv_error(e));
                     break;
                 }
-            }
-            if let Err(e) = evaluate(
-                job,
-                model,
-                name,
-                index,
-                &chunk.records[i],
-                &mut values,
-                &mut chunk.results[i * n_out..(i + 1) * n_out],
-            ) {
-                failure = Some(e);
+            };
+            let results = &mut chunk.results[i * n_out..(i + 1) * n_out];
+            if let Err(e) = job.eval(model, &values, results) {
+                failure = Some(usage(format!("{name}:{line}: {e}")));
                 break;
             }
             chunk.len += 1;
@@ -225,40 +192,6 @@ fn produce<R: Read>(
             return;
         }
     }
-}
-
-fn evaluate(
-    job: Job,
-    model: &RiskModel,
-    name: &str,
-    index: &[usize],
-    record: &csv::ByteRecord,
-    values: &mut [f64],
-    results: &mut [f64],
-) -> Result<()> {
-    let line = record.position().map_or(0, |p| p.line());
-    for (slot, (&i, col)) in values.iter_mut().zip(index.iter().zip(job.inputs())) {
-        let cell = record.get(i).unwrap_or_default();
-        let parsed = std::str::from_utf8(cell)
-            .ok()
-            .and_then(|s| s.trim().parse::<f64>().ok());
-        *slot = match parsed {
-            Some(v) if v.is_finite() => v,
-            Some(v) => {
-                return Err(usage(format!(
-                    "{name}:{line}: column `{col}`: value {v} is not finite"
-                )));
-            }
-            None => {
-                return Err(usage(format!(
-                    "{name}:{line}: column `{col}`: cannot parse `{}` as a number",
-                    String::from_utf8_lossy(cell)
-                )));
-            }
-        };
-    }
-    job.eval(model, values, results)
-        .map_err(|e| usage(format!("{name}:{line}: {e}")))
 }
 
 fn consume(

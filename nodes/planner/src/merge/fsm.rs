@@ -8,7 +8,9 @@
 //! | 3 perform | settled in `target_lane` (`settle` config) | 1 lane keeping | `maneuver_end` |
 //!
 //! The strategy is evaluated on the decision cycle (`decision_period_s`, first cycle at the
-//! step that enters State 2). **Fail-safe:** the maneuver never starts when a required input
+//! step that enters State 2); a "safe" then passes the kinematic feasibility gate
+//! ([`super::feasibility`], **[choice]**, `merge.feasibility`), which needs fresh
+//! surroundings for every strategy. **Fail-safe:** the maneuver never starts when a required input
 //! (ego always; posteriors for `risk`; surroundings for `gap50`/`gap85`) is missing,
 //! invalid or older than `freshness_cycles × decision_period_s`; the AV then stays in State
 //! 2 (IDM in its lane, stopping before the merge-lane end) and `fail_safe` names the input.
@@ -22,6 +24,7 @@ use crate::output::{
 };
 use crate::timing::{Cycle, SettleTracker};
 
+use super::feasibility::infeasibility;
 use super::strategy::{gap_rule, risk_rule};
 
 /// The merge FSM with its memory.
@@ -74,26 +77,28 @@ impl MergeFsm {
             && e.merge_end_distance_m.is_some_and(|d| d <= m.zone_length_m)
     }
 
-    /// Evaluates the strategy, or says which input blocks it.
+    /// Evaluates the strategy and the feasibility gate, or says which input blocks them.
     fn decide(&self, inputs: &PlannerInputs, now: f64) -> Result<MergeDecision, String> {
         let age = self.cfg.max_input_age_s();
         let m = &self.cfg.merge;
-        fresh("ego", inputs.ego.as_ref(), now, age)?;
-        match m.strategy {
-            MergeStrategy::Risk => {
-                let r = fresh("risk", inputs.risk.as_ref(), now, age)?;
-                Ok(risk_rule(r, m.risk_threshold))
-            }
+        let ego = fresh("ego", inputs.ego.as_ref(), now, age)?;
+        let around = || fresh("surroundings", inputs.around.as_ref(), now, age);
+        let mut d = match m.strategy {
+            MergeStrategy::Risk => risk_rule(fresh("risk", inputs.risk.as_ref(), now, age)?),
             s @ (MergeStrategy::Gap50 | MergeStrategy::Gap85) => {
-                let a = fresh("surroundings", inputs.around.as_ref(), now, age)?;
                 let pair = if s == MergeStrategy::Gap50 {
                     &m.critical_gaps.gap50
                 } else {
                     &m.critical_gaps.gap85
                 };
-                Ok(gap_rule(s, a, pair))
+                gap_rule(s, around()?, pair)
             }
+        };
+        if d.safe && m.feasibility.enabled {
+            d.infeasible = infeasibility(ego, around()?, &m.feasibility);
+            d.safe = d.infeasible.is_none();
         }
+        Ok(d)
     }
 
     /// One step at time `now` (s).

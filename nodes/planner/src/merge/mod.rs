@@ -1,5 +1,6 @@
 //! On-ramp merging: the strategies' decision rules and the FSM that applies them.
 
+pub mod feasibility;
 pub mod fsm;
 pub mod strategy;
 

@@ -14,8 +14,9 @@ fn used_posterior(s: &SideRisk) -> f64 {
     if s.seen { s.posterior } else { 0.0 }
 }
 
-/// The risk-based rule.
-pub fn risk_rule(risk: &MergeRisk, threshold: f64) -> MergeDecision {
+/// The risk-based rule, at the threshold the risk node sent with the posteriors.
+pub fn risk_rule(risk: &MergeRisk) -> MergeDecision {
+    let threshold = risk.threshold;
     let (lead, lag) = (used_posterior(&risk.lead), used_posterior(&risk.lag));
     MergeDecision {
         strategy: MergeStrategy::Risk,
@@ -26,6 +27,7 @@ pub fn risk_rule(risk: &MergeRisk, threshold: f64) -> MergeDecision {
         lag_gap_m: None,
         lead_threshold: threshold,
         lag_threshold: threshold,
+        infeasible: None,
     }
 }
 
@@ -46,13 +48,18 @@ pub fn gap_rule(
         lag_gap_m: lag,
         lead_threshold: critical.lead_m,
         lag_threshold: critical.lag_m,
+        infeasible: None,
     }
 }
 
 impl MergeDecision {
     /// One-line explanation for the planner's `reason`.
     pub fn describe(&self) -> String {
-        let verdict = if self.safe { "safe" } else { "not safe" };
+        let verdict = match (self.infeasible, self.safe) {
+            (Some(why), _) => format!("safe but not feasible: {why}"),
+            (None, true) => "safe".to_string(),
+            (None, false) => "not safe".to_string(),
+        };
         let fmt = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.3}"));
         match self.strategy {
             MergeStrategy::Risk => format!(
@@ -99,7 +106,11 @@ mod tests {
             (side(false, 1.0), side(false, 1.0), true),
         ];
         for (i, (lead, lag, want)) in rows.into_iter().enumerate() {
-            let d = risk_rule(&MergeRisk { lead, lag }, 0.5);
+            let d = risk_rule(&MergeRisk {
+                lead,
+                lag,
+                threshold: 0.5,
+            });
             assert_eq!(d.safe, want, "row {i}: {d:?}");
         }
     }

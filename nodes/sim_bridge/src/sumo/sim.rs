@@ -5,7 +5,8 @@
 //! back through variable subscriptions; new ones are found through a subscription to the
 //! departed / arrived id lists.
 //!
-//! Step order: AV bicycle step → `moveToXY` → `simulationStep` → read subscriptions,
+//! Step order: AV bicycle step → `moveToXY` + `simulationStep` (one TraCI message, one
+//! round trip) → read subscriptions,
 //! subscribe departed vehicles, drop arrived ones → detectors → lane index → collision test
 //! on footprints → AV road / finish / time checks (as in the built-in simulator).
 //!
@@ -342,10 +343,12 @@ impl SumoSim {
             .iter()
             .map(|v| (v.id, self.road.lane_by_y(v.y)))
             .collect();
-        if let Some(c) = cmd {
-            self.move_ego(c)?;
-        }
-        let subs = self.traci.simulation_step(0.0)?;
+        let batch = match cmd {
+            Some(c) => self.move_ego(c),
+            None => Batch::default(),
+        };
+        // The AV's move and the step travel in one message: one round trip per step.
+        let subs = self.traci.step_after(&batch, 0.0)?;
         self.step_count += 1;
         self.time = self.step_count as f64 * dt;
         let slots: HashMap<&str, usize> = self
@@ -428,10 +431,11 @@ impl SumoSim {
         }
     }
 
-    /// Integrate the AV and queue its `moveToXY` (sent before the step).
-    fn move_ego(&mut self, cmd: EgoCommand) -> Result<(), SumoError> {
+    /// Integrate the AV; its `moveToXY` and speed, to be sent with the step.
+    fn move_ego(&mut self, cmd: EgoCommand) -> Batch {
+        let mut b = Batch::default();
         let Some(rt) = self.ego.as_mut() else {
-            return Ok(());
+            return b;
         };
         let e = &self.cfg.ego;
         let steer = cmd.steer.clamp(-e.max_steer, e.max_steer);
@@ -450,14 +454,13 @@ impl SumoSim {
             }
         }
         let (fx, fy) = front_from_centre(s.x, s.y, s.psi, e.bicycle.length);
-        let mut b = Batch::default();
         b.set_vehicle(
             id::MOVE_TO_XY,
             AV_SUMO_ID,
             &move_to_xy(fx, fy, sumo_angle(s.psi), 1, 100.0),
         );
         b.set_vehicle(id::VAR_SPEED, AV_SUMO_ID, &Value::Double(s.v.max(0.0)));
-        self.traci.send(&b)
+        b
     }
 }
 

@@ -229,8 +229,24 @@ impl<S: Read + Write> Traci<S> {
 
     /// Advance to `target` seconds (0 = one step); returns every subscription's values.
     pub fn simulation_step(&mut self, target: f64) -> Result<Vec<SubscriptionResult>, SumoError> {
-        let rest = self.command(id::CMD_SIMSTEP, &target.to_be_bytes())?;
-        let mut r = Reader::new(&rest);
+        self.step_after(&Batch::default(), target)
+    }
+
+    /// `batch`, then a simulation step to `target`, in **one** message and one round trip
+    /// (TraCI executes a message's commands in order and answers them in one message).
+    pub fn step_after(
+        &mut self,
+        batch: &Batch,
+        target: f64,
+    ) -> Result<Vec<SubscriptionResult>, SumoError> {
+        let mut commands = batch.bytes.clone();
+        commands.extend(frame_command(id::CMD_SIMSTEP, &target.to_be_bytes()));
+        let buf = self.exchange(&frame_message(&commands))?;
+        let mut r = Reader::new(&buf);
+        for &cmd in &batch.ids {
+            status(&mut r, cmd)?;
+        }
+        status(&mut r, id::CMD_SIMSTEP)?;
         let n = r.i32()?;
         let mut out = Vec::with_capacity(usize::try_from(n).unwrap_or(0));
         for _ in 0..n {

@@ -83,6 +83,31 @@ fn simulation_step_with_a_vehicle_subscription() {
 }
 
 #[test]
+fn batch_and_step_travel_in_one_message() {
+    // Request: [total][set speed of "av" to 2.0][simstep 0.0]; answer: the set's status, the
+    // step's status, zero subscriptions.
+    let mut b = Batch::default();
+    b.set_vehicle(id::VAR_SPEED, "av", &Value::Double(2.0));
+    let answer = message(&[ok_status(0xc4), ok_status(0x02), vec![0, 0, 0, 0]]);
+    let mut c = client(answer);
+    let subs = c.step_after(&b, 0.0).expect("step");
+    assert!(subs.is_empty());
+    // set: [len 19][0xc4][0x40]["av" = 0,0,0,2,a,v][0x0b][2.0] = 1+1+1+6+1+8 = 18.
+    let mut set = vec![18, 0xc4, 0x40, 0, 0, 0, 2, b'a', b'v', 0x0b];
+    set.extend(2.0f64.to_be_bytes());
+    let mut step = vec![10, 0x02];
+    step.extend(0.0f64.to_be_bytes());
+    assert_eq!(c.stream.sent, message(&[set, step]));
+    // An error status of the set is reported as that command's error.
+    let mut st = vec![0, 0xc4, 0xff, 0, 0, 0, 3];
+    st.extend(b"bad");
+    st[0] = st.len() as u8;
+    let mut c = client(message(&[st, ok_status(0x02), vec![0, 0, 0, 0]]));
+    let e = c.step_after(&b, 0.0).expect_err("error status");
+    assert!(matches!(e, SumoError::Command { command: 0xc4, .. }), "{e}");
+}
+
+#[test]
 fn error_status_becomes_a_command_error() {
     let mut st = vec![0, 0xc4, 0xff, 0, 0, 0, 3];
     st.extend(b"bad");

@@ -2,7 +2,9 @@
 //! wheel odometry; never ground truth) -> `/perception/surroundings`, with
 //! `riskmerge_perception::Perception` (lane index, cross-track and heading error, remaining
 //! distance, lead/lag/lag2/front/following with gap, speed and acceleration from tracks
-//! associated over time).
+//! associated over time). Its map (lane width, rightmost lane, merge end) is the road of
+//! the scenario the `suite.*` parameters select, as in the in-process runner, whatever
+//! the `map` group of the parameter file says.
 //!
 //! A cycle runs on every new `/clock` value t_k (reliable, so none is missed in lockstep):
 //! sim_bridge writes the sensor messages of step k before `/clock` t_k, so every sensor
@@ -24,7 +26,7 @@ use riskmerge_nodes::topics;
 use riskmerge_nodes::wait::{Ticker, Woke, wait_one};
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
 use riskmerge_ros::{RosSubscription, setup_node};
-use riskmerge_sim::ScenarioConfig;
+use riskmerge_sim::{Road, ScenarioConfig};
 use serde::de::DeserializeOwned;
 
 fn drain<T: DeserializeOwned + 'static>(
@@ -53,10 +55,18 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
         riskmerge_sim::DEFAULT_PARAM_FILE,
         riskmerge_sim::DEFAULT_PARAM_FILE_NAME,
     );
-    let sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
+    let mut sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
+    sim.kind = suite.scenario;
     let (_, target_lane) = suite.mission_lanes(&sim);
-    let mut stage = Perception::new(loaded.config)
-        .map_err(|e| Fail(2, format!("perception configuration: {e}")))?;
+    // The map of the scenario's road, as the in-process runner sets it
+    // (`riskmerge_experiment::source::Sensors`): lane width, rightmost lane, merge end.
+    let mut cfg = loaded.config;
+    let road = Road::new(&sim);
+    cfg.map.lane_width_m = road.lane_width;
+    cfg.map.lowest_lane = road.rightmost_lane();
+    cfg.map.merge_end_x_m = road.merge_end_x();
+    let mut stage =
+        Perception::new(cfg).map_err(|e| Fail(2, format!("perception configuration: {e}")))?;
     let node = &mut ns.node;
     let q = topics::pipeline;
     let clock = node.subscription::<ClockMsg>(riskmerge_ros::clock::CLOCK_TOPIC, q())?;

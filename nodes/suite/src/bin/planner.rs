@@ -1,38 +1,38 @@
-//! `planner`: `/perception/surroundings` + `/risk/merge` -> `/planner/state`,
-//! `/planner/events` (`ManeuverEvent`) and, in the lane-change scenario, `/risk/lane_change`,
-//! with `riskmerge_planner::stage::PlannerStage` (the in-process runner's code).
+//! `planner`: `/perception/surroundings` + `/risk/merge` -> `/planner/state` and
+//! `/planner/events` (`ManeuverEvent`), with `riskmerge_planner::stage::PlannerStage` (the
+//! in-process runner's code). The lane-change risk of its cycles is published by
+//! `risk_assessment` (`/risk/lane_change`, see `riskmerge_nodes::lane_change_risk`).
 //!
 //! The scenario, strategy and mission lanes come from the shared `suite.*` parameters
-//! (`riskmerge_experiment::run::planner_config`, as in the runner). Lockstep: the cycle of
-//! stamp t_k runs once both inputs stamped t_k are there (if the risk of t_k does not come
-//! within half of `suite.step_timeout_s`, e.g. the risk node rejected that input, the cycle runs without
-//! it, as the runner does). Real time: every new `Surroundings` runs a cycle with the newest
+//! (`riskmerge_experiment::run::planner_config`, as in the runner). The `gap50` / `gap85`
+//! merge strategies get their critical gaps from the calibration pass of
+//! `riskmerge experiment` (`riskmerge_nodes::gaps`), run at start-up before the node's
+//! writers appear.
+//!
+//! Lockstep: the cycle of stamp t_k runs once both inputs stamped t_k are there (if the
+//! risk of t_k does not come within half of `suite.step_timeout_s`, e.g. the risk node
+//! rejected that input, the cycle runs without it, as the runner does). Real time: every new `Surroundings` runs a cycle with the newest
 //! risk; the stage's own freshness bounds make it fail safe on stale inputs. Within a cycle
 //! the events are written before the state (sim_bridge relies on it).
 
 use std::time::{Duration, Instant};
 
-use riskmerge_control::ControllerConfig;
-use riskmerge_experiment::RunSpec;
-use riskmerge_experiment::run::planner_config;
-use riskmerge_msgs::riskmerge_msgs::msg::{
-    LaneChangeRisk, ManeuverEvent, MergeRisk, PlannerState, Surroundings,
-};
+use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, MergeRisk, PlannerState, Surroundings};
+use riskmerge_nodes::gaps::calibration_for;
 use riskmerge_nodes::lockstep::{Join, Progress, Seen, stamp_ns};
+use riskmerge_nodes::planning::{planner_setup, scenario};
 use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
-use riskmerge_nodes::suite_params::{ClockMode, generated_defaults, load, load_embedded};
+use riskmerge_nodes::suite_params::{ClockMode, load};
 use riskmerge_nodes::topics;
 use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
 use riskmerge_planner::PlannerConfig;
 use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
-use riskmerge_planner::stage::{PlannerStage, StageConfig, StageOutput};
+use riskmerge_planner::stage::{PlannerStage, StageOutput};
 use riskmerge_ros::{RosPublisher, setup_node};
-use riskmerge_sim::{EgoMission, ScenarioConfig};
 
 struct Outputs {
     state: RosPublisher<PlannerState>,
     events: RosPublisher<ManeuverEvent>,
-    lane_change: RosPublisher<LaneChangeRisk>,
 }
 
 impl Outputs {
@@ -41,9 +41,6 @@ impl Outputs {
             for e in &o.events {
                 self.events.publish(e.clone())?;
             }
-        }
-        if let Some(l) = &o.lane_change_risk {
-            self.lane_change.publish(l.clone())?;
         }
         self.state.publish(o.state.clone())?;
         Ok(())
@@ -65,46 +62,36 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
         (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
     )?;
     let suite = loaded.suite.clone();
-    let sim_defaults = (
-        riskmerge_sim::DEFAULT_PARAM_FILE,
-        riskmerge_sim::DEFAULT_PARAM_FILE_NAME,
-    );
-    let mut sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
-    sim.kind = suite.scenario;
-    let controller_text = generated_defaults::<ControllerConfig>()?;
-    let controller = load_embedded::<ControllerConfig>(
-        &ns.ros_args,
-        (&controller_text, "<ControllerConfig::default()>"),
-    )?;
-    let (start_lane, target_lane) = suite.mission_lanes(&sim);
-    let mission = EgoMission {
-        start_lane,
-        target_lane,
-        slow_vehicle: None,
-    };
-    let spec = RunSpec {
-        kind: suite.scenario,
-        condition: suite.condition,
-        strategy: suite.strategy,
-        seed: suite.seed,
-    };
-    let cfg =
-        planner_config(&spec, &loaded.config, &mission).map_err(|e| Fail(2, e.to_string()))?;
-    let stage_cfg = StageConfig {
-        ego_length_m: controller.vehicle.length,
-        neighbour_length_m: riskmerge_experiment::ExperimentConfig::default().neighbour_length_m,
-        scenario_label: suite.label(),
-        seed: suite.seed,
-    };
+    let (cfg, stage_cfg) = planner_setup(&ns.ros_args, &suite, &loaded.config)?;
     let mut stage = PlannerStage::new(cfg, stage_cfg)
         .map_err(|e| Fail(2, format!("planner configuration: {e}")))?;
+    // The gap strategies' critical gaps, from the calibration pass `riskmerge experiment`
+    // runs (before any writer exists, so sim_bridge starts once they are set).
+    let sim = scenario(&ns.ros_args, &suite)?;
+    let started = Instant::now();
+    if let Some(c) =
+        calibration_for(&suite, &sim).map_err(|e| Fail(1, format!("critical gaps: {e}")))?
+    {
+        log::info!(
+            "critical gaps of {} from {} human merges (seed {}, {:.0} s, {:.1} s wall): gap50 lead {:.2} m lag {:.2} m, gap85 lead {:.2} m lag {:.2} m",
+            c.condition.name(),
+            c.merges,
+            c.seed,
+            c.recorded_s,
+            started.elapsed().as_secs_f64(),
+            c.gaps.gap50.lead_m,
+            c.gaps.gap50.lag_m,
+            c.gaps.gap85.lead_m,
+            c.gaps.gap85.lag_m
+        );
+        stage.set_critical_gaps(c.gaps);
+    }
     let node = &mut ns.node;
     let surroundings =
         node.subscription::<Surroundings>(topics::SURROUNDINGS, topics::pipeline())?;
     let risk = node.subscription::<MergeRisk>(topics::MERGE_RISK, topics::pipeline())?;
     let out = Outputs {
         events: node.publisher(topics::PLANNER_EVENTS, topics::events())?,
-        lane_change: node.publisher(topics::LANE_CHANGE_RISK, topics::pipeline())?,
         state: node.publisher(topics::PLANNER_STATE, topics::pipeline())?,
     };
     let mut rt = Runtime::new(node, loaded.use_sim_time)?;

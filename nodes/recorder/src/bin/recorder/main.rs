@@ -5,13 +5,19 @@
 //!
 //! Topics are found by polling the DDS graph (`discovery_period_s`); each is subscribed with
 //! the QoS that matches all its publishers. Log time is the receive wall time (with
-//! `use_sim_time`, the last `/clock` time received; 0 before the first); publish time is the
-//! sample's DDS source timestamp (the log time when absent). The recorder's own `/rosout`
+//! `use_sim_time`, the last `/clock` time received; samples that arrive before the first
+//! `/clock` are held and written with its time); publish time is the sample's DDS source
+//! timestamp (the log time when absent). The recorder's own `/rosout`
 //! writer is not in the graph it sees, so its own log is not recorded.
 //!
+//! At shutdown it logs, per topic, the messages written and what the DDS writers' sequence
+//! numbers say about loss (`riskmerge_recorder::sequence`): samples a writer sent that never
+//! arrived (`gaps`) and samples it wrote before the recorder matched it (`before_first`).
+//!
 //! Stdout: the bag path on start (`bag: PATH`), and at the end one JSON line
-//! `{"bag": PATH, "counts": {"/topic": n, ...}}`. Exit status: 0 after a clean stop, 1 on a
-//! run-time failure, 2 on bad parameters or environment.
+//! `{"bag": PATH, "counts": {"/topic": n, ...}, "writers": {"/topic": [{"gid", "first",
+//! "last", "received", "gaps"}, ...]}, "gaps": total}`. Exit status: 0 after a clean stop, 1
+//! on a run-time failure, 2 on bad parameters or environment.
 
 mod session;
 
@@ -115,9 +121,32 @@ fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(
             .map_err(|e| format!("{}: {e}", yaml.display()))?;
     }
     let mut json = serde_json::Map::new();
-    for (topic, n) in &counts {
-        log::info!("recorded {n} message(s) on {topic}");
-        json.insert(topic.clone(), serde_json::Value::from(*n));
+    let mut writers = serde_json::Map::new();
+    let mut total_gaps = 0u64;
+    for c in &counts {
+        let (gaps, before) = (c.sequences.gaps(), c.sequences.before_first());
+        total_gaps += gaps;
+        let line = format!(
+            "recorded {} message(s) on {} ({} writer(s); {gaps} lost in sequence gaps, {before} written before the first received)",
+            c.count,
+            c.topic,
+            c.sequences.writers().count()
+        );
+        if gaps > 0 {
+            log::warn!("{line}");
+        } else {
+            log::info!("{line}");
+        }
+        json.insert(c.topic.clone(), serde_json::Value::from(c.count));
+        let spans: Vec<serde_json::Value> = c
+            .sequences
+            .writers()
+            .map(|(gid, w)| {
+                serde_json::json!({"gid": format!("{gid:?}"), "first": w.first, "last": w.last,
+                    "received": w.received, "gaps": w.gaps()})
+            })
+            .collect();
+        writers.insert(c.topic.clone(), serde_json::Value::from(spans));
     }
     log::info!(
         "bag {} finished: {} message(s) on {} topic(s)",
@@ -125,7 +154,8 @@ fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(
         summary.message_count(),
         counts.len()
     );
-    let line = serde_json::json!({"bag": root.display().to_string(), "counts": json});
+    let line = serde_json::json!({"bag": root.display().to_string(), "counts": json,
+        "writers": writers, "gaps": total_gaps});
     println!("{line}");
     let _ = std::io::stdout().flush();
     Ok(())

@@ -8,6 +8,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 use riskmerge_msgs::from_cdr;
 use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
 use riskmerge_recorder::qos::adapt_request;
+use riskmerge_recorder::sequence::SequenceTracker;
 use riskmerge_recorder::{BagError, BagWriter, ChannelId, ChannelSpec, OfferedQos, RecorderConfig};
 use riskmerge_ros::graph::writers;
 use riskmerge_ros::{NodeHandle, RawSubscription, RosError};
@@ -28,7 +29,33 @@ struct Recorded {
     channel: ChannelId,
     count: u64,
     is_clock: bool,
+    /// DDS sequence numbers per writer (GID), for the loss report at shutdown.
+    sequences: SequenceTracker<ros2_client::Gid>,
 }
+
+/// What the recorder got on one topic: samples written, and the writers' sequence spans.
+pub struct TopicCount {
+    /// Topic name.
+    pub topic: String,
+    /// Samples written into the bag.
+    pub count: u64,
+    /// Sequence-number spans per writer.
+    pub sequences: SequenceTracker<ros2_client::Gid>,
+}
+
+/// A sample that arrived, with `use_sim_time`, before the first `/clock`: held until the
+/// clock starts, then written with the first clock time as its log time (so a bag of a
+/// sim-time run never starts at time 0 and plays back without a long initial pause).
+struct Early {
+    channel: ChannelId,
+    publish_time: Option<u64>,
+    data: Vec<u8>,
+    received: u64,
+}
+
+/// At most this many samples are held waiting for the first `/clock`; past it they are
+/// written with log time 0.
+const EARLY_LIMIT: usize = 10_000;
 
 /// Subscriptions, the open bag and the sim time.
 pub struct Session {
@@ -37,6 +64,21 @@ pub struct Session {
     topics: BTreeMap<String, Recorded>,
     ignored: BTreeSet<String>,
     sim_now_ns: u64,
+    clock_seen: bool,
+    early: Vec<Early>,
+}
+
+/// Writes the held samples with `log_time`.
+fn flush_early(
+    writer: &mut BagWriter,
+    early: &mut Vec<Early>,
+    log_time: u64,
+) -> Result<(), BagError> {
+    for e in early.drain(..) {
+        let publish_time = e.publish_time.unwrap_or(log_time);
+        writer.write(e.channel, log_time, publish_time, &e.data, e.received)?;
+    }
+    Ok(())
 }
 
 /// Wall-clock time (ns since the epoch): the receive time of a sample.
@@ -56,6 +98,8 @@ impl Session {
             topics: BTreeMap::new(),
             ignored: BTreeSet::new(),
             sim_now_ns: 0,
+            clock_seen: false,
+            early: Vec::new(),
         }
     }
 
@@ -112,6 +156,7 @@ impl Session {
                     channel,
                     count: 0,
                     is_clock,
+                    sequences: SequenceTracker::new(),
                 },
             );
         }
@@ -138,6 +183,10 @@ impl Session {
                             let t =
                                 i64::from(c.clock.sec) * 1_000_000_000 + i64::from(c.clock.nanosec);
                             self.sim_now_ns = u64::try_from(t).unwrap_or(0);
+                            if !self.clock_seen {
+                                self.clock_seen = true;
+                                flush_early(&mut self.writer, &mut self.early, self.sim_now_ns)?;
+                            }
                         }
                         Err(e) => log::warn!("/clock: undecodable sample: {e}"),
                     }
@@ -147,13 +196,24 @@ impl Session {
                 } else {
                     received
                 };
-                let publish_time = info
+                let source_time = info
                     .source_timestamp()
-                    .and_then(|t| u64::try_from(t.to_nanos()).ok())
-                    .unwrap_or(log_time);
-                self.writer
-                    .write(r.channel, log_time, publish_time, &raw.0, received)?;
+                    .and_then(|t| u64::try_from(t.to_nanos()).ok());
+                if self.config.use_sim_time && !self.clock_seen && self.early.len() < EARLY_LIMIT {
+                    self.early.push(Early {
+                        channel: r.channel,
+                        publish_time: source_time,
+                        data: raw.0,
+                        received,
+                    });
+                } else {
+                    let publish_time = source_time.unwrap_or(log_time);
+                    self.writer
+                        .write(r.channel, log_time, publish_time, &raw.0, received)?;
+                }
                 r.count += 1;
+                r.sequences
+                    .note(info.publisher_gid(), info.sequence_number());
                 n += 1;
             }
         }
@@ -161,16 +221,27 @@ impl Session {
         Ok(n)
     }
 
-    /// Per-topic counts so far.
-    pub fn counts(&self) -> Vec<(String, u64)> {
+    /// Per-topic counts and writer sequence spans so far.
+    pub fn counts(&self) -> Vec<TopicCount> {
         self.topics
             .iter()
-            .map(|(t, r)| (t.clone(), r.count))
+            .map(|(t, r)| TopicCount {
+                topic: t.clone(),
+                count: r.count,
+                sequences: r.sequences.clone(),
+            })
             .collect()
     }
 
     /// Finishes the bag (summary, statistics, indexes).
-    pub fn finish(self) -> Result<riskmerge_recorder::BagSummary, SessionError> {
+    pub fn finish(mut self) -> Result<riskmerge_recorder::BagSummary, SessionError> {
+        if !self.early.is_empty() {
+            log::warn!(
+                "use_sim_time is true but no /clock arrived: {} message(s) written with log time 0",
+                self.early.len()
+            );
+            flush_early(&mut self.writer, &mut self.early, 0)?;
+        }
         Ok(self.writer.finish()?)
     }
 }

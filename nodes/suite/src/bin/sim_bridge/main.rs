@@ -8,6 +8,12 @@
 //! arrived; resend after `suite.resend_s`, give up after `suite.step_timeout_s`) and
 //! `realtime` (`suite.rate_hz` on the wall clock; missed steps counted).
 //!
+//! The traffic comes from the backend of parameter `backend` (`builtin`, the default, or
+//! `sumo`: Eclipse SUMO as a child process over TraCI, parameters `sumo.*`), opened in the
+//! thread that steps it; the SUMO child is killed when the run ends, when the node is
+//! interrupted (SIGINT / SIGTERM end the loop, the backend is dropped) and, through
+//! `PR_SET_PDEATHSIG`, when the node dies without unwinding.
+//!
 //! At the end it prints the run summary (JSON, one line, on stdout) computed as the
 //! experiment runner computes it. `sim_bridge --in-process [--ros-args ...]` runs the same
 //! scenario through `riskmerge_experiment::run_one` in this process instead (no DDS) and
@@ -30,7 +36,6 @@ use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
 use riskmerge_nodes::lockstep::stamp_ns;
 use riskmerge_nodes::monitor::{RunMonitor, summary_json};
-use riskmerge_nodes::pacing::Pacer;
 use riskmerge_nodes::runtime::Fail;
 use riskmerge_nodes::suite_params::{
     ClockMode, Loaded, SuiteParams, generated_defaults, load, load_embedded,
@@ -41,10 +46,11 @@ use riskmerge_planner::PlannerConfig;
 use riskmerge_risk::RiskConfig;
 use riskmerge_risk::stage::sec_to_stamp;
 use riskmerge_ros::{
-    Check, Diagnostics, NodeHandle, RosSubscription, RosTime, Shutdown, Throttle, setup_node,
+    Check, Diagnostics, NodeHandle, Rate, RosSubscription, RosTime, Shutdown, Throttle, Tick,
+    setup_node,
 };
 use riskmerge_sensors::SensorsConfig;
-use riskmerge_sim::{EgoCommand, ScenarioConfig, Sim, StepOutcome};
+use riskmerge_sim::{EgoCommand, ScenarioConfig, StepOutcome, open_backend};
 
 /// Everything the node is configured with.
 struct Setup {
@@ -105,6 +111,8 @@ fn configure(node: &NodeHandle, ros_args: &riskmerge_params::RosArgs) -> Result<
         perception: suite.perception,
         warm_up_s: Some(sim.warm_up_s),
         max_run_s: Some(sim.max_run_s),
+        backend: sim.backend,
+        sumo: sim.sumo.clone(),
         ..ExperimentConfig::default()
     };
     Ok(Setup {
@@ -223,8 +231,21 @@ fn run(
     shutdown: &Shutdown,
 ) -> Result<serde_json::Value, Fail> {
     let suite = &setup.suite;
-    let mut sim = Sim::new(&setup.sim, suite.seed)
-        .map_err(|e| Fail(2, format!("simulator configuration: {e}")))?;
+    let mut sim = open_backend(setup.sim.backend, &setup.sim, suite.seed, &setup.sim.sumo)
+        .map_err(|e| {
+            Fail(
+                2,
+                format!("traffic backend `{}`: {e}", setup.sim.backend.name()),
+            )
+        })?;
+    match sim.process_id() {
+        Some(pid) => log::info!(
+            "traffic backend {} (process {pid}), warmed up to t = {:.2} s",
+            sim.kind().name(),
+            sim.time()
+        ),
+        None => log::info!("traffic backend {}", sim.kind().name()),
+    }
     let mission = sim.mission();
     let mut out = Outputs::new(node, setup)?;
     let inputs = Inputs {
@@ -250,13 +271,13 @@ fn run(
     );
     wait_for_peers(node, suite, shutdown)?;
     out.event(
-        &sim,
+        sim.as_ref(),
         suite,
         ManeuverEvent::EVENT_SCENARIO_START,
         String::new(),
     )?;
     let wall0 = Instant::now();
-    let mut rate = Pacer::from_hz(suite.rate_hz, wall0);
+    let mut rate = Rate::from_hz(suite.rate_hz, wall0);
     let mut step: u64 = 0;
     let mut last_state: u8 = 0;
     let mut command = EgoCommand {
@@ -271,7 +292,7 @@ fn run(
         }
         let now = sim.time();
         let ros_now = RosTime::from_nanos(stamp_ns(&sec_to_stamp(now)));
-        let msgs = out.build(&sim, step, &mut source)?;
+        let msgs = out.build(sim.as_ref(), step, &mut source)?;
         out.publish(&msgs, ros_now)?;
         match suite.clock_mode {
             ClockMode::Lockstep => {
@@ -348,7 +369,7 @@ fn run(
                 monitor.events(step, now, &evs);
             }
         }
-        monitor.sample(&sim, step);
+        monitor.sample(sim.as_ref(), step);
         diagnostics.update(
             Check::ok("simulation", format!("step {step}"))
                 .with("sim_time_s", format!("{now:.2}"))
@@ -361,7 +382,15 @@ fn run(
         if monitor.finished(now) {
             break true;
         }
-        let outcome = sim.step(&command);
+        let outcome = sim.step(&command).map_err(|e| {
+            Fail(
+                1,
+                format!(
+                    "traffic backend `{}` failed at step {step}: {e}",
+                    sim.kind().name()
+                ),
+            )
+        })?;
         step += 1;
         if outcome.is_terminal() || outcome == StepOutcome::InvalidCommand {
             monitor.terminal(&outcome);
@@ -371,13 +400,13 @@ fn run(
                 _ => None,
             };
             if let Some(code) = code {
-                out.event(&sim, suite, code, format!("{outcome:?}"))?;
+                out.event(sim.as_ref(), suite, code, format!("{outcome:?}"))?;
             }
             break true;
         }
         if suite.clock_mode == ClockMode::Realtime {
             match rate.sleep(shutdown) {
-                Some(n) if n > 0 => {
+                Tick::Missed(n) => {
                     counters.missed += n;
                     throttle.warn(
                         "sim_bridge",
@@ -386,14 +415,14 @@ fn run(
                         &format!("missed {n} step deadline(s)"),
                     );
                 }
-                Some(_) | None => {}
+                Tick::OnTime | Tick::Shutdown => {}
             }
         }
     };
     let wall = wall0.elapsed().as_secs_f64();
-    let result = monitor.finish(&sim, last_state, step);
+    let result = monitor.finish(sim.as_ref(), last_state, step);
     out.event(
-        &sim,
+        sim.as_ref(),
         suite,
         ManeuverEvent::EVENT_SCENARIO_END,
         result.detail.outcome.clone(),
@@ -410,6 +439,7 @@ fn run(
     summary["resends"] = serde_json::json!(counters.resends);
     summary["rejected_commands"] = serde_json::json!(counters.rejected_commands);
     summary["completed_run"] = serde_json::json!(ended);
+    summary["backend"] = serde_json::json!(sim.kind().name());
     // Let the last events and diagnostics reach the recorder before the participant goes.
     diagnostics.publish_now(RosTime::from_nanos(stamp_ns(&sec_to_stamp(sim.time()))))?;
     shutdown.wait_timeout(Duration::from_millis(200));
@@ -423,9 +453,15 @@ fn run(
 }
 
 fn in_process(setup: &Setup) -> Result<serde_json::Value, Fail> {
-    let r = riskmerge_experiment::run_one(&spec(&setup.suite), &setup.exp, None)
+    // The gap strategies' critical gaps: the same calibration pass the planner node runs.
+    let gaps = riskmerge_nodes::gaps::calibration_for(&setup.suite, &setup.sim)
+        .map_err(|e| Fail(1, format!("critical-gap calibration: {e}")))?
+        .map(|c| c.gaps);
+    let r = riskmerge_experiment::run_one(&spec(&setup.suite), &setup.exp, gaps)
         .map_err(|e| Fail(1, format!("in-process run: {e}")))?;
-    Ok(summary_json(&r))
+    let mut summary = summary_json(&r);
+    summary["backend"] = serde_json::json!(setup.sim.backend.name());
+    Ok(summary)
 }
 
 fn main() -> ExitCode {

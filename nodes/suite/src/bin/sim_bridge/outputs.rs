@@ -15,7 +15,7 @@ use riskmerge_nodes::topics;
 use riskmerge_risk::stage::sec_to_stamp;
 use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
 use riskmerge_sensors::SensorSuite;
-use riskmerge_sim::Sim;
+use riskmerge_sim::TrafficBackend;
 
 use crate::Setup;
 
@@ -48,7 +48,7 @@ pub struct StepMessages {
     pub odometry: Option<TwistStamped>,
 }
 
-fn traffic_state(sim: &Sim, step: u64, header: &Header) -> TrafficState {
+fn traffic_state(sim: &dyn TrafficBackend, step: u64, header: &Header) -> TrafficState {
     let vehicles = sim
         .vehicles()
         .iter()
@@ -110,7 +110,7 @@ impl Outputs {
     /// Builds the messages of the current step.
     pub fn build(
         &mut self,
-        sim: &Sim,
+        sim: &dyn TrafficBackend,
         step: u64,
         source: &mut GroundTruth,
     ) -> Result<StepMessages, Fail> {
@@ -175,7 +175,7 @@ impl Outputs {
 
     pub fn event(
         &self,
-        sim: &Sim,
+        sim: &dyn TrafficBackend,
         suite: &SuiteParams,
         event: u8,
         detail: String,

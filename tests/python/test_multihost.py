@@ -1,0 +1,81 @@
+"""Two "hosts" on one machine: risk_assessment in its own network namespace, linked to the
+rest of the suite by a veth pair (issue 7, item 7).
+
+The namespace has its own loopback, so the only way between the risk node and the others
+is the veth link: every node is told about the other side with `ROS_STATIC_PEERS` (our
+participant then also uses the interface that routes to the peer; discovery is multicast on
+it, as on a real LAN). The lockstep run's summary must equal the in-process runner's, and
+the other nodes' DDS discovery must have seen the risk node's participant at the
+namespace's address.
+
+Needs root (CAP_NET_ADMIN) and iproute2; otherwise the test is skipped with the reason.
+How to run nodes on two real machines: README, "Running nodes on two machines".
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import uuid
+
+import pytest
+
+import test_nodes as nodes
+
+HOST_IP, NS_IP = "10.231.0.1", "10.231.0.2"
+
+
+def sh(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(list(args), capture_output=True, text=True, check=False)
+
+
+@pytest.fixture
+def netns():
+    if os.geteuid() != 0:
+        pytest.skip("needs root to create a network namespace (ip netns add)")
+    if shutil.which("ip") is None:
+        pytest.skip("needs iproute2 (`ip`)")
+    tag = uuid.uuid4().hex[:6]
+    ns, host_if, ns_if = f"rm{tag}", f"rmh{tag}", f"rmn{tag}"
+    r = sh("ip", "netns", "add", ns)
+    if r.returncode != 0:
+        pytest.skip(f"cannot create a network namespace here: {r.stderr.strip()}")
+    try:
+        for cmd in (["ip", "link", "add", host_if, "type", "veth", "peer", "name", ns_if],
+                    ["ip", "link", "set", ns_if, "netns", ns],
+                    ["ip", "addr", "add", f"{HOST_IP}/24", "dev", host_if],
+                    ["ip", "link", "set", host_if, "up"],
+                    ["ip", "netns", "exec", ns, "ip", "addr", "add", f"{NS_IP}/24", "dev", ns_if],
+                    ["ip", "netns", "exec", ns, "ip", "link", "set", ns_if, "up"],
+                    ["ip", "netns", "exec", ns, "ip", "link", "set", "lo", "up"]):
+            r = sh(*cmd)
+            assert r.returncode == 0, (cmd, r.stderr)
+        yield ns
+    finally:
+        sh("ip", "link", "del", host_if)
+        sh("ip", "netns", "del", ns)
+
+
+def test_risk_node_in_its_own_namespace_over_veth(netns: str):
+    condition, strategy, seed = "near-congested", "risk", 3
+    e = nodes.env()
+    e["ROS_STATIC_PEERS"] = NS_IP
+    e["RISKMERGE_WRAP_risk_assessment"] = f"ip netns exec {netns} env ROS_STATIC_PEERS={HOST_IP}"
+    e["RUST_LOG"] = "warn,rustdds::discovery::discovery_db=info"
+    p = subprocess.run([str(nodes.MERGE), "--no-build", "--no-record", "--clock", "lockstep",
+                        "--warm-up", "20", "--duration", "40", "--seed", str(seed),
+                        "--condition", condition, "--strategy", strategy],
+                       env=e, capture_output=True, text=True, timeout=600,
+                       start_new_session=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    dds_run = nodes.summary_of(p.stdout)
+    ref = nodes.in_process(condition, strategy, seed)
+    assert ref["events"] >= 1, ref
+    for key in ["run", "outcome", "steps", "final_state", "events"]:
+        assert dds_run[key] == ref[key], (key, dds_run[key], ref[key])
+    assert dds_run["missed_steps"] == 0
+    logs = nodes.log_dir_of(p.stdout)
+    planner_log = (logs / "planner.log").read_text()
+    assert f"UdpV4({NS_IP}:" in planner_log, "the planner never discovered the risk node's " \
+        f"participant at {NS_IP}:\n{planner_log[-3000:]}"
