@@ -44,8 +44,8 @@ risk_assessment:
           family: gamma
           shape: 3.821
           rate: 0.067
-    lane_change:
-      threshold: 0.40         # probability: a gap is acceptable when its minimum risk is <= this (4.2.2)
+    lane_change:              # the acceptance threshold (0.40, 4.2.2) is the planner's
+                              #   lane_change.risk_threshold (config/planner.param.yaml)
       tau: 3.0                # s: TTC threshold of a conflict when changing lanes (Eq. 3-18)
       t1:                     # gap-selection model (Appendix D)
         intercept: 2.24392

@@ -264,9 +264,9 @@ fn bad_config_and_missing_file_exit_2() {
             "--input",
             s,
             "-p",
-            "lane_change.threshold:=2.0",
+            "lane_change.tau:=-2.0",
         ],
-        &["lane_change.threshold", "[0, 1]"],
+        &["lane_change.tau", "(0, inf)"],
     );
     let cfg = temp(
         "bad_cfg.yaml",

@@ -67,9 +67,8 @@ pub struct LikelihoodConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LaneChangeConfig {
-    /// A gap is acceptable when its minimum risk is ≤ this.
-    pub threshold: f64,
-    /// TTC threshold of a conflict, s.
+    /// TTC threshold of a conflict, s (τ of the lane change's TET/TIT). The acceptance
+    /// threshold on the risks is the planner's `lane_change.risk_threshold`.
     pub tau: f64,
     /// Gap-selection model.
     pub t1: LaneChangeT1,
@@ -154,7 +153,6 @@ impl NodeConfig for RiskConfig {
         });
         c.group("lane_change", |c| {
             let l = &self.lane_change;
-            c.range("threshold", l.threshold, Range::unit());
             c.range("tau", l.tau, positive);
             let (t1, t2) = (&l.t1, &l.t2);
             coefficients(

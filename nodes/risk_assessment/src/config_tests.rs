@@ -8,7 +8,6 @@ fn shipped_defaults_are_the_method_values() {
     let c = RiskConfig::default();
     assert_eq!(c.merge.threshold, 0.5);
     assert_eq!(c.merge.tau, 2.0);
-    assert_eq!(c.lane_change.threshold, 0.40);
     assert_eq!(c.lane_change.tau, 3.0);
     assert_eq!(c.likelihood.delta_gap, 0.5);
     assert_eq!(
@@ -121,13 +120,19 @@ fn out_of_range_values_are_rejected_with_key_and_origin() {
         e.starts_with("command line `-p likelihood.lead.safe.shape:=0`"),
         "{e}"
     );
-    let e = over(&["lane_change.threshold:=1.2"])
+    let e = over(&["merge.threshold:=1.2"])
         .expect_err("threshold")
         .to_string();
     assert!(
-        e.contains("`lane_change.threshold`") && e.contains("[0, 1]") && e.contains("1.2"),
+        e.contains("`merge.threshold`") && e.contains("[0, 1]") && e.contains("1.2"),
         "{e}"
     );
+    // The lane change's acceptance threshold is the planner's
+    // (`lane_change.risk_threshold`); the risk node has none.
+    let e = over(&["lane_change.threshold:=0.4"])
+        .expect_err("unknown")
+        .to_string();
+    assert!(e.contains("lane_change.threshold"), "{e}");
     let e = over(&["likelihood.lead.risky.max:=-6.0"])
         .expect_err("max < min")
         .to_string();
