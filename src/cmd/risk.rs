@@ -16,7 +16,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use clap::{Args, Subcommand, ValueEnum};
 use riskmerge_params::ParamOverride;
-use riskmerge_risk::{MergeLagInputs, MergeLeadInputs, RiskConfig, RiskModel, ttc};
+use riskmerge_risk::rows::RowModel as Job;
+use riskmerge_risk::{RiskConfig, RiskModel, ttc};
 
 use super::UsageError;
 
@@ -100,97 +101,6 @@ struct TtcArgs {
     /// Closing acceleration a = a_follower − a_leader, m/s².
     #[arg(long, allow_negative_numbers = true)]
     closing_accel: f64,
-}
-
-/// What a CSV run computes.
-#[derive(Clone, Copy)]
-enum Job {
-    PriorLead,
-    PriorLag,
-    LcT1,
-    LcT2,
-    PosteriorLead,
-    PosteriorLag,
-}
-
-const LEAD_IN: &[&str] = &[
-    "acce_merge",
-    "remaining_distance",
-    "speed_lead",
-    "acce_lead",
-    "gap_lead",
-];
-const LAG_IN: &[&str] = &[
-    "speed_merge",
-    "acce_merge",
-    "speed_lag",
-    "acce_lag",
-    "gap_lag",
-    "remaining_distance",
-];
-const POSTERIOR_OUT: &[&str] = &["prior", "lik_risky", "lik_safe", "posterior"];
-
-impl Job {
-    fn inputs(self) -> &'static [&'static str] {
-        match self {
-            Job::PriorLead | Job::PosteriorLead => LEAD_IN,
-            Job::PriorLag | Job::PosteriorLag => LAG_IN,
-            Job::LcT1 => &["speed_lc_veh", "speed_front", "speed_lead"],
-            Job::LcT2 => &["speed_lead", "acce_lag", "gap_lag"],
-        }
-    }
-
-    fn outputs(self) -> &'static [&'static str] {
-        match self {
-            Job::PriorLead | Job::PriorLag => &["prior"],
-            Job::LcT1 | Job::LcT2 => &["risk"],
-            Job::PosteriorLead | Job::PosteriorLag => POSTERIOR_OUT,
-        }
-    }
-
-    /// Evaluate one row: `v` holds the inputs in [`Job::inputs`] order (all finite).
-    fn eval(
-        self,
-        m: &RiskModel,
-        v: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), riskmerge_risk::RiskError> {
-        let c = m.config();
-        let lead = || MergeLeadInputs {
-            acce_merge: v[0],
-            remaining_distance: v[1],
-            speed_lead: v[2],
-            acce_lead: v[3],
-            gap_lead: v[4],
-        };
-        let lag = || MergeLagInputs {
-            speed_merge: v[0],
-            acce_merge: v[1],
-            speed_lag: v[2],
-            acce_lag: v[3],
-            gap_lag: v[4],
-            remaining_distance: v[5],
-        };
-        match self {
-            Job::PriorLead => out[0] = c.merge.lead.prior(&lead()).p,
-            Job::PriorLag => out[0] = c.merge.lag.prior(&lag()).p,
-            Job::LcT1 => out[0] = c.lane_change.t1.risk(v[0], v[1], v[2]),
-            Job::LcT2 => out[0] = c.lane_change.t2.risk(v[0], v[1], v[2]),
-            Job::PosteriorLead | Job::PosteriorLag => {
-                let s = match self {
-                    Job::PosteriorLead => m.lead(Some(&lead()))?,
-                    _ => m.lag(Some(&lag()))?,
-                };
-                out.copy_from_slice(&[
-                    s.prior.p,
-                    s.likelihoods.risky(),
-                    s.likelihoods.safe(),
-                    s.posterior.value,
-                ]);
-            }
-        }
-        Ok(())
-    }
 }
 
 /// Run `riskmerge risk ...`.

@@ -33,6 +33,7 @@ pub mod metrics;
 pub mod model;
 pub mod posterior;
 pub mod prior;
+pub mod rows;
 pub mod stage;
 pub mod ttc;
 
