@@ -79,3 +79,9 @@ perception:
       max_age_s: 1.0
       max_speed_mps: 100.0
       min_speed_mps: -1.0
+    freshness:
+      cycles: 3
+      camera_period_s: 0.05
+      radar_period_s: 0.05
+      gps_period_s: 0.1
+      odometry_period_s: 0.02

@@ -7,7 +7,10 @@ planner:
     scenario: merge             # merge | lane_change: which FSM runs
     decision_period_s: 0.2      # s: merge / TTC-baseline decision cycle [choice: the dissertation
                                 #    states none; 0.2 s is its merge evaluation step Δk]
-    freshness_cycles: 3         # an input older than this many decision cycles is stale (fail-safe)
+    input_period_s: 0.1         # s: the input cycle: the period of the slowest raw sensor behind the
+                                #    surroundings and posteriors (GPS, 10 Hz) [choice]
+    freshness_cycles: 3         # an input older than this many input cycles (0.3 s) is stale: no
+                                #    maneuver starts on it (fail-safe)
     settle:                     # "settled in the target lane" [choice], all held for hold_s
       lateral_offset_m: 0.3     # m: |offset of the AV's centre from the lane centreline| below this
       heading_rad: 0.03         # rad: |heading relative to the road| below this

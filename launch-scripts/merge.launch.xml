@@ -21,14 +21,17 @@
   <arg name="sensor_seed" default="1"/>
   <arg name="clock_mode" default="lockstep"/>
   <arg name="perception" default="ground-truth"/>
+  <!-- respawn:=true restarts a node that dies (not sim_bridge), like the respawn option of merge.sh -->
+  <arg name="respawn" default="false"/>
+  <arg name="respawn_delay" default="1.0"/>
   <let name="cfg" value="$(var root)/config"/>
   <let name="suite" value="--ros-args --params-file $(var cfg)/suite.param.yaml -p suite.scenario:=$(var scenario) -p suite.condition:=$(var condition) -p suite.strategy:=$(var strategy) -p suite.seed:=$(var seed) -p suite.sensor_seed:=$(var sensor_seed) -p suite.clock_mode:=$(var clock_mode) -p suite.perception:=$(var perception) --params-file $(var cfg)/sim_bridge.param.yaml"/>
 
-  <executable name="risk_assessment" output="screen"
+  <executable name="risk_assessment" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
       cmd="$(var bin_dir)/risk_assessment $(var suite) --params-file $(var cfg)/planner.param.yaml --params-file $(var cfg)/controller.param.yaml --params-file $(var cfg)/risk_assessment.param.yaml"/>
-  <executable name="planner" output="screen"
+  <executable name="planner" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
       cmd="$(var bin_dir)/planner $(var suite) --params-file $(var cfg)/planner.param.yaml"/>
-  <executable name="controller" output="screen"
+  <executable name="controller" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
       cmd="$(var bin_dir)/controller $(var suite) --params-file $(var cfg)/controller.param.yaml"/>
   <executable name="recorder" output="screen"
       cmd="$(var bin_dir)/recorder --ros-args --params-file $(var cfg)/recorder.param.yaml -p use_sim_time:=true"/>

@@ -25,6 +25,15 @@
 #   --rt-priority N     realtime clock: run every node SCHED_FIFO at priority N, sim_bridge
 #                       (the clock) at N+1 (default 10; 0 = the normal scheduler; needs
 #                       CAP_SYS_NICE or an rtprio limit)
+#   --respawn           restart a node (not sim_bridge) that exits before the run ends, as
+#                       ROS 2 launch's respawn="true" does; a respawned recorder writes a new
+#                       bag, NAME_1, NAME_2, ... (the first one stays as the kill left it)
+#   --respawn-delay S   wait this long before restarting (default 1)
+#   --node-args NODE "ARGS"  extra --ros-args for one node, e.g. a remapping
+#                       (--node-args risk_assessment "-r /risk/merge:=/faults/risk/merge")
+#   --fault "ARGS"      also start a fault_injector node with these --ros-args (repeatable),
+#                       e.g. "-p input_topic:=/faults/risk/merge -p output_topic:=/risk/merge
+#                       -p type:=riskmerge_msgs/msg/MergeRisk -p mode:=delay -p delay_s:=0.5"
 # Environment: RISKMERGE_BIN_DIR (binaries; default <target>/debug), RISKMERGE_WRAP_<node>
 # (command prefix for one node, e.g. RISKMERGE_WRAP_risk_assessment="ip netns exec h2"), ROS_DOMAIN_ID,
 # ROS_AUTOMATIC_DISCOVERY_RANGE / ROS_LOCALHOST_ONLY, ROS_STATIC_PEERS.
@@ -37,9 +46,12 @@ condition=near-congested strategy=risk seed=1 sensor_seed=1 clock=lockstep
 perception=ground-truth backend=builtin duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
 rec_args=()
 rt_priority=10
+respawn=0 respawn_delay=1
+declare -A node_args=()
+faults=()
 if [ "$scenario" = lane-change ]; then strategy=risk; fi
 
-usage() { sed -n '5,31p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '5,40p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "option $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -61,6 +73,11 @@ while [ $# -gt 0 ]; do
     --log-dir) need "$@"; log_dir=$2; shift 2 ;;
     --domain) need "$@"; export ROS_DOMAIN_ID=$2; shift 2 ;;
     --rt-priority) need "$@"; rt_priority=$2; shift 2 ;;
+    --respawn) respawn=1; shift ;;
+    --respawn-delay) need "$@"; respawn_delay=$2; shift 2 ;;
+    --node-args) [ $# -ge 3 ] || { echo "option --node-args needs NODE and ARGS" >&2; exit 2; }
+      node_args[$2]="${node_args[$2]:-} $3"; shift 3 ;;
+    --fault) need "$@"; faults+=("$2"); shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "unknown option $1" >&2; usage >&2; exit 2 ;;
   esac
@@ -77,6 +94,8 @@ if [ "$build" = 1 ]; then
 fi
 nodes=(sim_bridge risk_assessment planner controller)
 [ "$perception" = sensors ] && nodes+=(perception)
+[ ${#faults[@]} -gt 0 ] && [ ! -x "$bin/fault_injector" ] && {
+  echo "missing binary $bin/fault_injector (cargo build -p riskmerge_nodes --bins)" >&2; exit 2; }
 for n in "${nodes[@]}"; do
   [ -x "$bin/$n" ] || { echo "missing binary $bin/$n (cargo build -p riskmerge_nodes --bins)" >&2; exit 2; }
 done
@@ -110,6 +129,7 @@ sim_args=(-p "sim_bridge:backend:=$backend")
 [ -n "$warm_up" ] && sim_args+=(-p "sim_bridge:warm_up_s:=$warm_up")
 
 pids=()
+declare -A pid_name=() node_cmd=() respawns=()
 cleanup() {
   trap - INT TERM EXIT
   local alive=()
@@ -129,6 +149,9 @@ trap cleanup EXIT
 
 start() { # name, args...
   local n=$1; shift
+  node_cmd[$n]=$(printf '%q ' "$@")
+  local extra=()
+  [ -n "${node_args[$n]:-}" ] && read -r -a extra <<<"${node_args[$n]}"
   # RISKMERGE_WRAP_<node>: a command prefix for that node, e.g. "ip netns exec host2" (it
   # must exec the node, so that the pid is the node's).
   local wrap_var="RISKMERGE_WRAP_$n"
@@ -136,14 +159,36 @@ start() { # name, args...
   [ -n "${!wrap_var:-}" ] && read -r -a wrap <<<"${!wrap_var}"
   local prio=("${rt[@]}")
   [ "$n" = sim_bridge ] && [ ${#rt[@]} -gt 0 ] && prio=(chrt -f "$((rt_priority + 1))")
-  "${prio[@]}" "${wrap[@]}" "$bin/$n" "$@" >"$log_dir/$n.out" 2>"$log_dir/$n.log" &
+  local exe=$n
+  case "$n" in fault_injector*) exe=fault_injector ;; esac
+  "${prio[@]}" "${wrap[@]}" "$bin/$exe" "$@" "${extra[@]}" >>"$log_dir/$n.out" 2>>"$log_dir/$n.log" &
   pids+=($!)
+  pid_name[$!]=$n
   echo "$! $n" >>"$log_dir/pids"
+}
+# Restarts node $1 (its last command line; a recorder gets the next bag name).
+respawn_node() {
+  local n=$1
+  respawns[$n]=$(( ${respawns[$n]:-0} + 1 ))
+  local cmd=${node_cmd[$n]}
+  if [ "$n" = recorder ]; then
+    local first
+    first=$(grep -m1 '^bag:' "$log_dir/recorder.out" | sed 's/^bag: //')
+    cmd="$cmd -p bag_name:=$(basename "${first%.mcap}")_${respawns[$n]}"
+  fi
+  echo "respawning $n (${respawns[$n]}) in ${respawn_delay} s" >&2
+  sleep "$respawn_delay"
+  eval "start $n $cmd"
 }
 if [ "$record" = 1 ]; then
   start recorder --ros-args --params-file "$root/config/recorder.param.yaml" -p use_sim_time:=true \
     "${rec_args[@]}"
 fi
+for i in "${!faults[@]}"; do
+  read -r -a fargs <<<"${faults[$i]}"
+  start "fault_injector_$((i + 1))" --ros-args --params-file "$root/config/suite.param.yaml" \
+    -r "__node:=fault_injector_$((i + 1))" "${fargs[@]}"
+done
 for n in "${nodes[@]}"; do
   [ "$n" = sim_bridge ] && continue
   params=()
@@ -165,9 +210,16 @@ while kill -0 "$sim_pid" 2>/dev/null; do
     exit 1
   fi
   for p in "${pids[@]}"; do
-    if ! kill -0 "$p" 2>/dev/null && [ "$p" != "$sim_pid" ]; then
+    if ! kill -0 "$p" 2>/dev/null && [ "$p" != "$sim_pid" ] && [ -n "${pid_name[$p]:-}" ]; then
       wait "$p"; rc=$?
-      [ $rc -ne 0 ] && { echo "a node exited early with status $rc (logs: $log_dir)" >&2; tail -n 5 "$log_dir"/*.log >&2; exit 1; }
+      n=${pid_name[$p]}
+      unset "pid_name[$p]"
+      if [ "$respawn" = 1 ]; then
+        echo "$n (pid $p) exited with status $rc" >&2
+        respawn_node "$n"
+      elif [ $rc -ne 0 ]; then
+        echo "a node exited early with status $rc (logs: $log_dir)" >&2; tail -n 5 "$log_dir"/*.log >&2; exit 1
+      fi
     fi
   done
   sleep 0.1
@@ -183,5 +235,6 @@ fi
 if [ "$record" = 1 ] && [ -f "$log_dir/recorder.out" ]; then
   grep '^bag:' "$log_dir/recorder.out" || true
 fi
+for n in "${!respawns[@]}"; do echo "respawned: $n ${respawns[$n]}"; done
 echo "logs: $log_dir"
 exit $status

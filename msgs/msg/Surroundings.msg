@@ -33,3 +33,9 @@ PerceivedVehicle front
 PerceivedVehicle following
 # Target lane, upstream of the lag vehicle (lane change: vehicle 2).
 PerceivedVehicle lag2
+
+# Raw sensor streams (their frame ids, e.g. "gps", "radar_front") from which perception had
+# no new message within its freshness bound at this cycle; empty when every stream is fresh
+# (always empty for ground-truth surroundings). The planner starts no maneuver while it is
+# not empty; lane keeping and IDM go on with what is left.
+string[] stale_sensors

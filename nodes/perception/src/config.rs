@@ -149,6 +149,24 @@ pub struct InputLimits {
     pub min_speed_mps: f64,
 }
 
+/// When a raw sensor stream counts as stale: no new message (stamp newer than the last
+/// accepted one) for more than `cycles` of its period. A stuck sensor repeating its last
+/// message (same stamp) is stale too. The periods are the sensors' nominal ones.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Freshness {
+    /// Periods a stream may skip before it is stale (3: one or two lost messages are not).
+    pub cycles: u32,
+    /// Period of each lane camera (s).
+    pub camera_period_s: f64,
+    /// Period of each radar (s).
+    pub radar_period_s: f64,
+    /// Period of the GPS (s).
+    pub gps_period_s: f64,
+    /// Period of the wheel odometry (s).
+    pub odometry_period_s: f64,
+}
+
 /// The whole perception config.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -169,6 +187,8 @@ pub struct PerceptionConfig {
     pub tracker: TrackerConfig,
     /// Bad-input limits.
     pub limits: InputLimits,
+    /// Stale sensor streams (`Surroundings.stale_sensors`).
+    pub freshness: Freshness,
 }
 
 impl Default for PerceptionConfig {
@@ -223,6 +243,13 @@ impl Default for PerceptionConfig {
                 max_age_s: 1.0,
                 max_speed_mps: 100.0,
                 min_speed_mps: -1.0,
+            },
+            freshness: Freshness {
+                cycles: 3,
+                camera_period_s: 1.0 / s.camera_left.rate_hz,
+                radar_period_s: 1.0 / s.radars.front.rate_hz,
+                gps_period_s: 1.0 / s.gps.rate_hz,
+                odometry_period_s: 1.0 / s.odometry.rate_hz,
             },
         }
     }
@@ -360,6 +387,20 @@ impl NodeConfig for PerceptionConfig {
             c.range("max_age_s", l.max_age_s, Range::closed(0.01, 60.0));
             c.range("max_speed_mps", l.max_speed_mps, Range::closed(1.0, 1000.0));
             c.range("min_speed_mps", l.min_speed_mps, Range::closed(-100.0, 0.0));
+        });
+        c.group("freshness", |c| {
+            let f = &self.freshness;
+            c.rule(
+                "cycles",
+                f.cycles,
+                (1..=1000).contains(&f.cycles),
+                "1..=1000",
+            );
+            let period = Range::closed(1e-3, 10.0);
+            c.range("camera_period_s", f.camera_period_s, period);
+            c.range("radar_period_s", f.radar_period_s, period);
+            c.range("gps_period_s", f.gps_period_s, period);
+            c.range("odometry_period_s", f.odometry_period_s, period);
         });
     }
 }

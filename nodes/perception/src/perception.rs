@@ -350,10 +350,43 @@ impl Perception {
         dets
     }
 
+    /// The raw sensor streams (frame ids) with no new message within their freshness bound
+    /// at `now` (never seen counts as stale), in a fixed order: cameras, GPS, odometry,
+    /// radars front, rear, left, right.
+    pub fn stale_streams(&self, now: f64) -> Vec<String> {
+        let f = &self.cfg.freshness;
+        let es = &self.cfg.ego_sensors;
+        let n = f64::from(f.cycles);
+        let mut streams: Vec<(usize, &str, f64)> = vec![
+            (CAM_L, es.camera_left_frame_id.as_str(), f.camera_period_s),
+            (CAM_R, es.camera_right_frame_id.as_str(), f.camera_period_s),
+            (GPS, es.gps_frame_id.as_str(), f.gps_period_s),
+            (ODOM, es.odometry_frame_id.as_str(), f.odometry_period_s),
+        ];
+        for (i, r) in self.cfg.radars.all().iter().enumerate() {
+            streams.push((RADAR0 + i, r.frame_id.as_str(), f.radar_period_s));
+        }
+        streams
+            .into_iter()
+            .filter(|(k, _, period)| {
+                // 1 µs of slack for stamps that are whole nanoseconds.
+                let last = self
+                    .last_stamp
+                    .get(*k)
+                    .copied()
+                    .unwrap_or(f64::NEG_INFINITY);
+                let age = now - last;
+                !(age.is_finite() && age <= n * period + 1e-6)
+            })
+            .map(|(_, name, _)| name.to_owned())
+            .collect()
+    }
+
     fn output(&self, inputs: &PerceptionInputs, now: f64) -> Surroundings {
         let e = self.ego.at(now);
         let map = &self.cfg.map;
         let mut out = Surroundings {
+            stale_sensors: self.stale_streams(now),
             header: Header {
                 stamp: to_ros_time(now),
                 frame_id: OUTPUT_FRAME_ID.to_owned(),

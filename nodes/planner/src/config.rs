@@ -173,7 +173,11 @@ pub struct PlannerConfig {
     /// Decision cycle of the merge FSM and of the TTC baseline (s). The dissertation states
     /// no merge decision period; the shipped 0.2 s is its merge evaluation step Δk.
     pub decision_period_s: f64,
-    /// An input older than this many decision cycles is stale.
+    /// The input cycle (s): the period of the slowest raw sensor behind the surroundings and
+    /// the posteriors (GPS, 10 Hz) **[choice]**. Inputs arrive every perception cycle
+    /// (0.02 s), but none is new in substance more often than this.
+    pub input_period_s: f64,
+    /// An input older than this many input cycles is stale.
     pub freshness_cycles: u32,
     /// When a maneuver has ended.
     pub settle: SettleConfig,
@@ -259,9 +263,9 @@ impl PlannerConfig {
         }
     }
 
-    /// Largest input age accepted (s): `freshness_cycles × decision_period_s`.
+    /// Largest input age accepted (s): `freshness_cycles × input_period_s`.
     pub fn max_input_age_s(&self) -> f64 {
-        f64::from(self.freshness_cycles) * self.decision_period_s
+        f64::from(self.freshness_cycles) * self.input_period_s
     }
 
     /// Checks every value; the error names the first bad key.
@@ -275,6 +279,12 @@ impl PlannerConfig {
             "decision_period_s",
             self.decision_period_s,
             self.decision_period_s > 0.0,
+            pos,
+        )?;
+        check(
+            "input_period_s",
+            self.input_period_s,
+            self.input_period_s > 0.0,
             pos,
         )?;
         let fc = f64::from(self.freshness_cycles);
@@ -408,7 +418,8 @@ mod tests {
         assert_eq!(c.lane_change.risk_threshold, 0.40);
         assert_eq!(c.lane_change.ttc_threshold_s, 3.0);
         assert_eq!(c.lane_change.optimisation_period_s, 1.0);
-        assert!((c.max_input_age_s() - 0.6).abs() < 1e-12);
+        // Three cycles of the 10 Hz GPS: a posterior 0.5 s late is stale.
+        assert!((c.max_input_age_s() - 0.3).abs() < 1e-12);
     }
 
     #[test]

@@ -70,6 +70,9 @@ pub struct Surroundings {
     pub lag2: Option<Neighbour>,
     /// Current lane, downstream (lane change: vehicle 4).
     pub front: Option<Neighbour>,
+    /// Raw sensor streams perception reported stale (`Surroundings.stale_sensors`): while
+    /// any is, the surroundings are not good enough to start a maneuver on.
+    pub stale_sensors: u32,
 }
 
 /// One side of the merge posterior, computed by the risk crate (METHOD.md §4).
@@ -146,6 +149,12 @@ impl Neighbour {
 
 impl Validate for Surroundings {
     fn invalid_reason(&self) -> Option<String> {
+        if self.stale_sensors > 0 {
+            return Some(format!(
+                "perception reports {} stale sensor stream(s)",
+                self.stale_sensors
+            ));
+        }
         [
             ("lead", self.lead),
             ("lag", self.lag),

@@ -152,6 +152,7 @@ impl PlannerStage {
                     lag: neighbour(&s.lag, len),
                     lag2: neighbour(&s.lag2, len),
                     front: neighbour(&s.front, len),
+                    stale_sensors: u32::try_from(s.stale_sensors.len()).unwrap_or(u32::MAX),
                 },
             )
         });

@@ -327,6 +327,7 @@ fn upstream_gap_is_chosen_when_downstream_is_too_risky_and_waits_for_position() 
             lag: veh(-3.0, 20.0, 0.0),
             lag2: veh(32.0, 20.0, 0.0), // 30 m behind vehicle 1: 30 + 5 − 3
             front: veh(40.0, 20.0, 0.0),
+            stale_sensors: 0,
         },
     );
     let d = select_gap(

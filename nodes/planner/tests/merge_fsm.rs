@@ -99,7 +99,8 @@ fn row(now: f64, ego: EgoState, risk: Option<(f64, MergeRisk)>, state: MergeStat
         now,
         ego: Some(ego),
         risk,
-        around: None,
+        // The risk rule needs fresh surroundings too (no stale sensor stream behind them).
+        around: Some((0.0, Surroundings::default())),
         state,
         events: &[],
         fail_safe: None,
@@ -180,8 +181,8 @@ fn fail_safe_never_starts_on_stale_missing_or_invalid_input() {
     let rows = [
         Row {
             events: &[PrepareStart],
-            fail_safe: Some("risk: stale"), // 0.61 s old > 3 × 0.2 s
-            ..row(0.0, e, Some((0.61, safe)), Prepare)
+            fail_safe: Some("risk: stale"), // 0.31 s old > 3 × 0.1 s
+            ..row(0.0, e, Some((0.31, safe)), Prepare)
         },
         Row {
             fail_safe: Some("risk: missing"),
@@ -193,7 +194,7 @@ fn fail_safe_never_starts_on_stale_missing_or_invalid_input() {
         },
         Row {
             fail_safe: Some("in the future"),
-            ..row(0.6, e, Some((-0.7, safe)), Prepare)
+            ..row(0.6, e, Some((-0.4, safe)), Prepare)
         },
         Row {
             ego: None, // ego missing: blocks the decision too
@@ -201,8 +202,25 @@ fn fail_safe_never_starts_on_stale_missing_or_invalid_input() {
             ..row(0.8, e, Some((0.0, safe)), Prepare)
         },
         Row {
+            // Perception says a sensor stream behind the surroundings is stale.
+            around: Some((
+                0.0,
+                Surroundings {
+                    stale_sensors: 1,
+                    ..Surroundings::default()
+                },
+            )),
+            fail_safe: Some("surroundings: perception reports 1 stale sensor stream"),
+            ..row(1.0, e, Some((0.0, safe)), Prepare)
+        },
+        Row {
+            fail_safe: Some("surroundings: stale"), // risk fresh, surroundings 0.31 s old
+            around: Some((0.31, Surroundings::default())),
+            ..row(1.2, e, Some((0.0, safe)), Prepare)
+        },
+        Row {
             events: &[ManeuverStart], // exactly at the bound is still fresh
-            ..row(1.0, e, Some((0.6, safe)), Perform)
+            ..row(1.4, e, Some((0.3, safe)), Perform)
         },
     ];
     let outs = run(&mut p, &rows);
@@ -212,7 +230,7 @@ fn fail_safe_never_starts_on_stale_missing_or_invalid_input() {
         outs[0].reason
     );
     assert!(
-        outs[..5]
+        outs[..7]
             .iter()
             .all(|o| o.target_lane == 0 && o.stop_at_merge_end)
     );
@@ -231,7 +249,7 @@ fn stale_ego_does_not_enter_the_zone_and_time_must_not_go_back() {
     let fresh = |t: f64| PlannerInputs {
         ego: Some(Stamped::new(t, ego(0, Some(100.0), 0.0))),
         risk: Some(Stamped::new(t, risk(0.1, 0.1))),
-        ..PlannerInputs::default()
+        around: Some(Stamped::new(t, Surroundings::default())),
     };
     assert_eq!(p.step(&fresh(1.2), 1.2).state, PlannerState::Merge(Perform));
     // A step in the past changes nothing and says why.
@@ -346,7 +364,8 @@ fn feasibility_gate_holds_safe_merges_that_cannot_be_driven() {
     let rows = [
         Row {
             events: &[PrepareStart],
-            fail_safe: Some("surroundings: missing"), // the gate needs them for `risk` too
+            around: None,
+            fail_safe: Some("surroundings: missing"), // `risk` needs them too
             ..row(0.0, e, safe, Prepare)
         },
         Row {
@@ -387,4 +406,26 @@ fn feasibility_gate_holds_safe_merges_that_cannot_be_driven() {
         panic!("no merge decision")
     };
     assert!(d.safe && d.infeasible.is_none(), "{d:?}");
+}
+
+#[test]
+fn a_blocked_decision_is_reported_until_a_cycle_decides_again() {
+    let mut p = planner(MergeStrategy::Risk);
+    let e = ego(0, Some(100.0), 0.0);
+    let unsafe_ = risk(0.9, 0.1);
+    let rows = [
+        Row {
+            events: &[PrepareStart],
+            fail_safe: Some("risk: stale"),
+            ..row(0.0, e, Some((0.5, unsafe_)), Prepare)
+        },
+        Row {
+            // Between decision cycles: fresh input, but nothing decided since the block.
+            fail_safe: Some("risk: stale"),
+            ..row(0.1, e, Some((0.0, unsafe_)), Prepare)
+        },
+        row(0.2, e, Some((0.0, unsafe_)), Prepare), // decided: not safe, nothing blocked
+        row(0.3, e, Some((0.0, unsafe_)), Prepare),
+    ];
+    run(&mut p, &rows);
 }

@@ -191,6 +191,7 @@ fn scene(rng: &mut ChaCha8Rng, stage: Stage) -> Scene {
         lag,
         lag2,
         front: neighbour(rng, v),
+        stale_sensors: 0,
     };
     Scene { ego, around }
 }

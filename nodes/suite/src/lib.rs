@@ -25,9 +25,12 @@
 //! `riskmerge experiment` does), [`planning`] (the run's planner configuration),
 //! [`lane_change_risk`] (the risk node's `/risk/lane_change`), [`wait`] (blocking waits on
 //! several subscriptions with a timeout), [`lockstep`] (stamp bookkeeping), [`monitor`]
-//! (the run's metrics in `sim_bridge`, as the experiment runner computes them).
+//! (the run's metrics in `sim_bridge`, as the experiment runner computes them),
+//! [`watchdog`] (node liveness from `/diagnostics`, in `sim_bridge`), [`faults`] (the
+//! `fault_injector` relay's fault schedule).
 #![warn(missing_docs)]
 
+pub mod faults;
 pub mod gaps;
 pub mod lane_change_risk;
 pub mod lockstep;
@@ -37,3 +40,4 @@ pub mod runtime;
 pub mod suite_params;
 pub mod topics;
 pub mod wait;
+pub mod watchdog;

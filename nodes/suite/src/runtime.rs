@@ -83,6 +83,11 @@ impl Runtime {
         );
     }
 
+    /// Replaces one more check of this node (published with the next report).
+    pub fn check(&mut self, check: Check) {
+        self.diagnostics.update(check);
+    }
+
     /// Updates the `inputs` check (ERROR while `fail_safe` says why) and publishes
     /// `/diagnostics` when due.
     pub fn report(&mut self, fail_safe: Option<&str>) -> Result<(), RosError> {

@@ -61,6 +61,9 @@ pub struct SuiteParams {
     pub planner_timeout_s: f64,
     /// Controller fail-safe deceleration (m/s², positive).
     pub safe_decel_mps2: f64,
+    /// sim_bridge: a node heard on `/diagnostics` and then silent this long (s, wall clock)
+    /// is reported dead (check `nodes`, ERROR); nodes publish at least once a second.
+    pub node_silence_s: f64,
 }
 
 impl Default for SuiteParams {
@@ -80,6 +83,7 @@ impl Default for SuiteParams {
             rate_hz: 50.0,
             planner_timeout_s: 0.1,
             safe_decel_mps2: 1.7,
+            node_silence_s: 3.0,
         }
     }
 }
@@ -99,6 +103,7 @@ impl NodeConfig for SuiteParams {
             self.safe_decel_mps2,
             Range::closed(0.1, 9.0),
         );
+        c.range("node_silence_s", self.node_silence_s, pos);
     }
 }
 

@@ -21,8 +21,8 @@
 //! applied; IDM keeps control. Cycles with no acceptable gap clear the override.
 //!
 //! **Fail-safe:** no cycle decides on a missing, invalid or stale input (ego or
-//! surroundings older than `freshness_cycles × decision_period_s`, 0.6 s by default — the
-//! perception rate, not the 1 s optimisation period, sets what "fresh" means): the AV keeps
+//! surroundings older than `freshness_cycles × input_period_s`, 0.3 s by default — the
+//! sensors' rate, not the 1 s optimisation period, sets what "fresh" means): the AV keeps
 //! IDM in its lane, the override is cleared, no maneuver starts, and `fail_safe` names the
 //! input. Once maneuvering, the lateral move continues.
 

@@ -10,10 +10,12 @@
 //! The strategy is evaluated on the decision cycle (`decision_period_s`, first cycle at the
 //! step that enters State 2); a "safe" then passes the kinematic feasibility gate
 //! ([`super::feasibility`], **[choice]**, `merge.feasibility`), which needs fresh
-//! surroundings for every strategy. **Fail-safe:** the maneuver never starts when a required input
-//! (ego always; posteriors for `risk`; surroundings for `gap50`/`gap85`) is missing,
-//! invalid or older than `freshness_cycles × decision_period_s`; the AV then stays in State
-//! 2 (IDM in its lane, stopping before the merge-lane end) and `fail_safe` names the input.
+//! surroundings for every strategy. **Fail-safe:** the maneuver never starts when a
+//! required input (ego and surroundings always, with no stale sensor stream behind them;
+//! posteriors for `risk`) is missing, invalid or older than `freshness_cycles ×
+//! input_period_s`; the AV then stays in State 2 (IDM in its lane, stopping before the
+//! merge-lane end) and `fail_safe` names the input, on every step until a decision cycle
+//! decides again.
 //! A merge already under way continues (turning back mid-maneuver is not safer); staleness
 //! is still reported. A step whose `now` is earlier than the previous one changes nothing.
 
@@ -40,6 +42,9 @@ pub struct MergeFsm {
     last_now: Option<f64>,
     state_since: Option<f64>,
     reason: String,
+    /// Why the last decision cycle of State 2 could not decide; reported on every step
+    /// until a cycle decides again (the diagnostic must not flap between cycles).
+    blocked: Option<String>,
 }
 
 impl MergeFsm {
@@ -56,6 +61,7 @@ impl MergeFsm {
             last_now: None,
             state_since: None,
             reason: "lane keeping".to_string(),
+            blocked: None,
             cfg,
         })
     }
@@ -82,7 +88,10 @@ impl MergeFsm {
         let age = self.cfg.max_input_age_s();
         let m = &self.cfg.merge;
         let ego = fresh("ego", inputs.ego.as_ref(), now, age)?;
+        // Every strategy needs fresh, valid surroundings (no stale sensor stream behind them),
+        // the risk rule included: its posteriors are only as good as the gaps they came from.
         let around = || fresh("surroundings", inputs.around.as_ref(), now, age);
+        around()?;
         let mut d = match m.strategy {
             MergeStrategy::Risk => risk_rule(fresh("risk", inputs.risk.as_ref(), now, age)?),
             s @ (MergeStrategy::Gap50 | MergeStrategy::Gap85) => {
@@ -149,12 +158,19 @@ impl MergeFsm {
                         events.push(ev(EventKind::ManeuverStart));
                     }
                     decision = Some(DecisionRecord::Merge(d));
+                    self.blocked = None;
                 }
                 Err(r) => {
                     self.reason = format!("stay in lane: {r}");
-                    fail_safe = Some(r);
+                    self.blocked = Some(r);
                 }
             }
+        }
+        if self.state != MergeState::Prepare {
+            self.blocked = None;
+        }
+        if fail_safe.is_none() {
+            fail_safe = self.blocked.clone();
         }
         if self.state == MergeState::Perform {
             let target = self.cfg.merge.target_lane;

@@ -10,7 +10,8 @@
 //! sim_bridge writes the sensor messages of step k before `/clock` t_k, so every sensor
 //! message of the step is in when the cycle runs. A repeated t_k (a lockstep resend)
 //! re-publishes the cached output. Bad sensor messages are rejected by the stage (counted
-//! per reason) and reported on `/diagnostics`.
+//! per reason) and reported on `/diagnostics`; so are stale sensor streams (check
+//! `sensors`: ERROR naming them while any is, `Surroundings.stale_sensors`).
 
 use std::time::Duration;
 
@@ -25,7 +26,7 @@ use riskmerge_nodes::suite_params::{generated_defaults, load, load_embedded};
 use riskmerge_nodes::topics;
 use riskmerge_nodes::wait::{Ticker, Woke, wait_one};
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
-use riskmerge_ros::{RosSubscription, setup_node};
+use riskmerge_ros::{Check, RosSubscription, setup_node};
 use riskmerge_sim::{Road, ScenarioConfig};
 use serde::de::DeserializeOwned;
 
@@ -40,6 +41,17 @@ fn drain<T: DeserializeOwned + 'static>(
             Ok(None) => return,
             Err(e) => rt.read_error(&e),
         }
+    }
+}
+
+/// The `sensors` check: ERROR naming the stale streams (the planner starts no maneuver
+/// on such surroundings), OK when every stream is fresh.
+fn sensors_check(stale: &[String]) -> Check {
+    if stale.is_empty() {
+        Check::ok("sensors", "every sensor stream fresh")
+    } else {
+        Check::error("sensors", format!("stale: {}", stale.join(", ")))
+            .with("stale_streams", stale.len())
     }
 }
 
@@ -114,7 +126,23 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
                         drain(&odometry, &mut inputs.odometry, &mut rt);
                         let now = k as f64 * 1e-9;
                         let s = stage.step(&inputs, now);
+                        rt.check(sensors_check(&s.stale_sensors));
+                        if !s.stale_sensors.is_empty() {
+                            let list = s.stale_sensors.join(", ");
+                            rt.warn(
+                                "stale",
+                                &format!("stale sensor streams: {list}; no maneuver starts until they are back"),
+                            );
+                        }
                         let rejected = stage.rejections().total();
+                        let (recent, more) = stage.rejections().recent();
+                        if let Some(first) = recent.first() {
+                            let n = recent.len() as u64 + more;
+                            rt.warn(
+                                "rejected",
+                                &format!("{n} sensor input(s) rejected, e.g. {}", first.detail),
+                            );
+                        }
                         rt.counters.rejected = rejected;
                         rt.counters.processed += 1;
                         output.publish(s.clone())?;

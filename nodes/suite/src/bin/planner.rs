@@ -55,6 +55,14 @@ fn last_fail_safe(p: &Progress<StageOutput>) -> Option<String> {
     }
 }
 
+/// Why the planner is blind at node time `now_ns` if its last cycle (stamp `last_ns`) is
+/// older than `max_age_s` (before the first cycle the run has not started: `None`).
+fn silence(now_ns: i64, last_ns: Option<i64>, max_age_s: f64) -> Option<String> {
+    let age = (now_ns - last_ns?) as f64 * 1e-9;
+    (age > max_age_s)
+        .then(|| format!("surroundings: none for {age:.3} s (> {max_age_s:.3} s): staying in lane"))
+}
+
 fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     let loaded = load::<PlannerConfig>(
         &ns.node,
@@ -95,6 +103,7 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
         state: node.publisher(topics::PLANNER_STATE, topics::pipeline())?,
     };
     let mut rt = Runtime::new(node, loaded.use_sim_time)?;
+    let max_age_s = cfg.max_input_age_s();
     let mut ticker = Ticker::new(Duration::from_millis(20));
     let mut join: Join<Surroundings, MergeRisk> = Join::default();
     let mut progress: Progress<StageOutput> = Progress::default();
@@ -157,14 +166,23 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
             }
             let o = stage.step(Some(&s), r.as_ref(), &s.header.stamp);
             rt.counters.processed += 1;
-            if o.output.fail_safe.is_some() {
+            if let Some(why) = &o.output.fail_safe {
                 rt.counters.fail_safe += 1;
+                rt.warn("fail_safe", &format!("no maneuver: {why}"));
             }
             out.publish(&o, true)?;
             progress.done(k, o);
             waiting_since = None;
         }
-        let fail_safe = last_fail_safe(&progress);
+        // Real time: no surroundings at all (perception or sim_bridge gone) is stale input
+        // too, though no cycle runs to say so.
+        let silent = match suite.clock_mode {
+            ClockMode::Realtime => {
+                silence(rt.clock.now().nanos(), progress.last_stamp(), max_age_s)
+            }
+            ClockMode::Lockstep => None,
+        };
+        let fail_safe = silent.or_else(|| last_fail_safe(&progress));
         rt.report(fail_safe.as_deref())?;
     }
     rt.flush()?;

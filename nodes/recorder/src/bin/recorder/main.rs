@@ -28,7 +28,7 @@ use std::time::{Duration, Instant};
 use riskmerge_recorder::metadata::metadata_yaml;
 use riskmerge_recorder::naming::{bag_name, output_paths};
 use riskmerge_recorder::{BagWriter, OutputForm, RecorderConfig};
-use riskmerge_ros::setup_node;
+use riskmerge_ros::{Check, Diagnostics, RosTime, setup_node};
 use session::{Session, wall_ns};
 
 fn main() -> ExitCode {
@@ -94,7 +94,20 @@ fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(
     let mut session = Session::new(config, writer);
     let shutdown = setup.shutdown.clone();
     let mut next_discovery = Instant::now();
+    // `recording` on /diagnostics: sim_bridge's watchdog notices a recorder that went silent.
+    let mut diagnostics = Diagnostics::new(&mut setup.node).map_err(|e| e.to_string())?;
+    let bag_path = root.display().to_string();
     while !shutdown.is_requested() {
+        let (messages, topics) = session.totals();
+        diagnostics.update(
+            Check::ok("recording", format!("recording into {bag_path}"))
+                .with("messages", messages)
+                .with("topics", topics),
+        );
+        let now = RosTime::from_nanos(i64::try_from(session.now_ns()).unwrap_or(i64::MAX));
+        if let Err(e) = diagnostics.publish_if_due(now) {
+            log::warn!("{e}");
+        }
         if Instant::now() >= next_discovery {
             session
                 .discover(&mut setup.node)

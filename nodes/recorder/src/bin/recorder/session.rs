@@ -221,6 +221,24 @@ impl Session {
         Ok(n)
     }
 
+    /// Samples written so far (all topics) and the number of topics recorded.
+    pub fn totals(&self) -> (u64, usize) {
+        (
+            self.topics.values().map(|r| r.count).sum(),
+            self.topics.len(),
+        )
+    }
+
+    /// The recorder's time (ns): the last `/clock` with `use_sim_time` (0 before it), else
+    /// the wall clock.
+    pub fn now_ns(&self) -> u64 {
+        if self.config.use_sim_time {
+            self.sim_now_ns
+        } else {
+            wall_ns()
+        }
+    }
+
     /// Per-topic counts and writer sequence spans so far.
     pub fn counts(&self) -> Vec<TopicCount> {
         self.topics

@@ -33,6 +33,7 @@ use riskmerge_control::ControllerConfig;
 use riskmerge_experiment::source::GroundTruth;
 use riskmerge_experiment::{ExperimentConfig, PerceptionKind, RunSpec};
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
+use riskmerge_msgs::diagnostic_msgs::msg::DiagnosticArray;
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
 use riskmerge_nodes::lockstep::stamp_ns;
 use riskmerge_nodes::monitor::{RunMonitor, summary_json};
@@ -42,6 +43,7 @@ use riskmerge_nodes::suite_params::{
 };
 use riskmerge_nodes::topics;
 use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
+use riskmerge_nodes::watchdog::NodeWatch;
 use riskmerge_planner::PlannerConfig;
 use riskmerge_risk::RiskConfig;
 use riskmerge_risk::stage::sec_to_stamp;
@@ -253,6 +255,14 @@ fn run(
         state: node.subscription(topics::PLANNER_STATE, topics::pipeline())?,
         events: node.subscription(topics::PLANNER_EVENTS, topics::events())?,
     };
+    let diag_in = node.subscription::<DiagnosticArray>(
+        riskmerge_ros::diagnostics::DIAGNOSTICS_TOPIC,
+        riskmerge_ros::qos::diagnostics(),
+    )?;
+    let mut watch = NodeWatch::new(
+        Duration::from_secs_f64(suite.node_silence_s),
+        node.name().to_owned(),
+    );
     let mut diagnostics = Diagnostics::new(node)?;
     let mut monitor = RunMonitor::new(spec(suite), &setup.exp, &setup.sim, &mission);
     let mut source = GroundTruth;
@@ -370,6 +380,22 @@ fn run(
             }
         }
         monitor.sample(sim.as_ref(), step);
+        // Every waiting array (bounded, so a flood cannot stall the step).
+        for _ in 0..1000 {
+            match diag_in.take() {
+                Ok(Some((a, _))) => {
+                    for st in &a.status {
+                        watch.heard(&st.name, Instant::now());
+                    }
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    counters.malformed += 1;
+                    throttle.warn("sim_bridge", "diagnostics", Instant::now(), &e.to_string());
+                }
+            }
+        }
+        diagnostics.update(watch.check(Instant::now()));
         diagnostics.update(
             Check::ok("simulation", format!("step {step}"))
                 .with("sim_time_s", format!("{now:.2}"))
@@ -440,6 +466,7 @@ fn run(
     summary["rejected_commands"] = serde_json::json!(counters.rejected_commands);
     summary["completed_run"] = serde_json::json!(ended);
     summary["backend"] = serde_json::json!(sim.kind().name());
+    summary["silent_nodes"] = serde_json::json!(watch.ever_silent());
     // Let the last events and diagnostics reach the recorder before the participant goes.
     diagnostics.publish_now(RosTime::from_nanos(stamp_ns(&sec_to_stamp(sim.time()))))?;
     shutdown.wait_timeout(Duration::from_millis(200));

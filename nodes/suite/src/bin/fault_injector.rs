@@ -1,0 +1,190 @@
+//! `fault_injector`: relays one topic (`input_topic` -> `output_topic`, any type, raw CDR
+//! bytes) and injects a fault into it over a window of the node clock: drop a share of the
+//! samples, freeze the stream on its last sample, or delay it
+//! ([`riskmerge_nodes::faults`] has the rules). For the fault-injection tests: remap a
+//! node's input to `output_topic`, and run one relay per faulty topic with
+//! `-r __node:=<name>`.
+//!
+//! Parameters (node `fault_injector`): `input_topic`, `output_topic`, `type`
+//! (`pkg/msg/Type`), `mode` (`pass` | `drop` | `freeze` | `delay`), `start_s`, `end_s`,
+//! `drop_probability`, `delay_s`, `seed`; `use_sim_time` defaults to true (`/clock`). Both
+//! sides are reliable, keep last [`topics::PIPELINE_DEPTH`] (`topics::pipeline()`).
+//!
+//! The input is polled every 2 ms (the clock too), so held samples leave within about 2 ms
+//! of their due time. `/diagnostics`: check `inputs`, WARN while the fault is active, with
+//! the relay's counters.
+
+use std::time::{Duration, Instant};
+
+use riskmerge_nodes::faults::{
+    DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME, FaultConfig, FaultCounters, FaultMode, FaultRelay,
+    Phase,
+};
+use riskmerge_nodes::runtime::{Fail, exit_with};
+use riskmerge_nodes::suite_params::load;
+use riskmerge_nodes::topics;
+use riskmerge_ros::{Check, Clock, Diagnostics, NodeSetup, RawPublisher, Throttle, setup_node};
+
+/// Poll period of the input and the clock.
+const TICK: Duration = Duration::from_millis(2);
+/// Samples read at most per poll (so the clock and the held samples are looked at often).
+const BATCH: usize = 256;
+
+/// Samples that could not be read or sent.
+#[derive(Debug, Default, Clone, Copy)]
+struct Errors {
+    malformed: u64,
+    unsent: u64,
+}
+
+fn check(cfg: &FaultConfig, active: bool, phase: Phase, c: FaultCounters, e: Errors) -> Check {
+    let check = if active {
+        Check::warn("inputs", format!("fault active: {}", cfg.describe()))
+    } else if e.malformed + e.unsent > 0 {
+        Check::warn("inputs", "some samples could not be read or sent")
+    } else {
+        let when = match phase {
+            Phase::Before => "fault window not open yet",
+            Phase::Active => "no fault (mode pass)",
+            Phase::After => "fault window closed",
+        };
+        Check::ok("inputs", when)
+    };
+    check
+        .with("mode", cfg.mode.as_str())
+        .with("received", c.received)
+        .with("forwarded", c.forwarded)
+        .with("dropped", c.dropped)
+        .with("frozen", c.frozen)
+        .with("delayed", c.delayed)
+        .with("held", c.held)
+        .with("overflow", c.overflow)
+        .with("malformed", e.malformed)
+        .with("unsent", e.unsent)
+}
+
+struct Out<'a> {
+    publisher: &'a RawPublisher,
+    throttle: Throttle,
+    target: String,
+    errors: Errors,
+}
+
+impl Out<'_> {
+    fn warn(&mut self, key: &str, message: &str) {
+        self.throttle
+            .warn(&self.target, key, Instant::now(), message);
+    }
+
+    /// Sends `samples`; a sample that cannot be written (e.g. big-endian CDR) is counted.
+    fn send(&mut self, samples: Vec<Vec<u8>>) {
+        for s in samples {
+            if let Err(e) = self.publisher.publish(&s) {
+                self.errors.unsent += 1;
+                self.warn("publish", &e.to_string());
+            }
+        }
+    }
+}
+
+fn run(mut ns: NodeSetup) -> Result<(), Fail> {
+    let loaded = load::<FaultConfig>(
+        &ns.node,
+        &ns.ros_args,
+        (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
+    )?;
+    let cfg = loaded.config;
+    let node = &mut ns.node;
+    let input = node.raw_subscription(&cfg.input_topic, &cfg.msg_type, topics::pipeline())?;
+    let output = node.raw_publisher(&cfg.output_topic, &cfg.msg_type, topics::pipeline())?;
+    let clock = Clock::from_use_sim_time(node, loaded.use_sim_time)?;
+    let mut diagnostics = Diagnostics::new(node)?;
+    let mut relay = FaultRelay::new(&cfg);
+    let mut out = Out {
+        publisher: &output,
+        throttle: Throttle::new(Duration::from_secs(1)),
+        target: node.name().to_owned(),
+        errors: Errors::default(),
+    };
+    let window = format!("[{} s, {} s)", cfg.start_s, cfg.end_s);
+    log::info!(
+        "{} ready: {} -> {} ({}), {} in {window} of the {} clock",
+        node.fully_qualified_name(),
+        input.topic(),
+        output.topic(),
+        cfg.msg_type,
+        cfg.describe(),
+        if clock.is_sim() { "/clock" } else { "system" },
+    );
+    let mut phase = Phase::Before;
+    while !ns.shutdown.is_requested() {
+        let now = clock.now();
+        let now_ns = now.nanos();
+        let p = relay.phase(now_ns);
+        if cfg.mode != FaultMode::Pass && p != phase {
+            if phase == Phase::Before {
+                log::info!("fault window opens at {now}: {}", cfg.describe());
+            }
+            if p == Phase::After {
+                let c = relay.counters();
+                log::info!(
+                    "fault window closes at {now}: {} received, {} dropped, {} frozen, {} delayed ({} still held)",
+                    c.received,
+                    c.dropped,
+                    c.frozen,
+                    c.delayed,
+                    c.held
+                );
+            }
+        }
+        phase = p;
+        let mut read = 0;
+        while read < BATCH {
+            match input.take() {
+                Ok(Some((raw, _))) => {
+                    read += 1;
+                    out.send(relay.on_input(now_ns, raw.0));
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    out.errors.malformed += 1;
+                    out.warn("read", &e.to_string());
+                    break;
+                }
+            }
+        }
+        out.send(relay.on_tick(now_ns));
+        let active = relay.fault_active(now_ns);
+        diagnostics.update(check(&cfg, active, phase, relay.counters(), out.errors));
+        diagnostics.publish_if_due(now)?;
+        if read < BATCH {
+            ns.shutdown.wait_timeout(TICK);
+        }
+    }
+    let now = clock.now();
+    let active = relay.fault_active(now.nanos());
+    diagnostics.update(check(&cfg, active, phase, relay.counters(), out.errors));
+    diagnostics.publish_now(now)?;
+    let c = relay.counters();
+    log::info!(
+        "stopping: {} received, {} forwarded, {} dropped, {} frozen, {} delayed, {} held discarded, {} overflow",
+        c.received,
+        c.forwarded,
+        c.dropped,
+        c.frozen,
+        c.delayed,
+        c.held,
+        c.overflow
+    );
+    Ok(())
+}
+
+fn main() -> std::process::ExitCode {
+    match setup_node("fault_injector", "/", std::env::args().skip(1)) {
+        Ok(ns) => exit_with("fault_injector", run(ns)),
+        Err(e) => {
+            eprintln!("fault_injector: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}

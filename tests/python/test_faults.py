@@ -1,0 +1,388 @@
+"""Fault injection into the running node suite (issue 7): every node its own process, real
+time at 50 Hz, recorded to MCAP, while a fault is injected for real:
+
+- `risk_assessment` is killed (SIGKILL) as soon as the planner enters State 2, and the
+  launch script respawns it (`--respawn`, as ROS 2 launch's respawn="true");
+- 30 % of the radar messages are lost (the sensor simulation's own dropout);
+- the GPS freezes: a `fault_injector` between sim_bridge and perception repeats the last fix,
+  stamp and all, for 3 s;
+- the posterior is delayed by 500 ms: a `fault_injector` between risk_assessment and the
+  planner holds every `/risk/merge` for 0.5 s, for 4 s;
+- the recorder is killed (SIGKILL) mid-run and respawned.
+
+Each test asserts, from what a Cyclone DDS participant saw on the wire (independent of the
+nodes' own code):
+- no collision, no AV off the road;
+- no merge on stale data: every `maneuver_start` of `/planner/events` was preceded by a
+  `/risk/merge` published before it, stamped at most 0.3 s (the planner's freshness bound,
+  3 × 0.1 s) before the decision and saying safe, and by a `/perception/surroundings` of the
+  decision's stamp listing no stale sensor stream;
+- the fault's diagnostic was raised (ERROR) after the fault began and cleared (OK) later;
+- the bag is valid: `riskmerge bag info` reads it and every message decodes (after
+  `riskmerge bag recover` for the recorder killed by SIGKILL).
+
+The scenario: congested traffic, seed 3, 20 s warm-up: the AV enters the merging zone about
+3.6 s after it appears and waits about 3 s in State 2 for the lag vehicle to pass, so every
+fault falls into State 2. Needs `cargo build -p riskmerge_nodes -p riskmerge_recorder
+--bins` and the `riskmerge` binary in RISKMERGE_BIN_DIR.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+import pytest
+from mcap_ros2.reader import read_ros2_messages
+
+import test_dds_interop as dds
+import test_nodes as suite
+
+REPO = dds.REPO
+BIN_DIR = dds.BIN_DIR
+MERGE = REPO / "launch-scripts" / "merge.sh"
+EV = suite.msg_constants("riskmerge_msgs", "ManeuverEvent")
+STATE = suite.msg_constants("riskmerge_msgs", "PlannerState")
+# The planner's freshness bound: freshness_cycles × input_period_s of config/planner.param.yaml.
+FRESH_S = 0.3
+WARM_UP_S = 20.0
+RUN = ["--clock", "realtime", "--condition", "congested", "--seed", "3",
+       "--warm-up", str(WARM_UP_S), "--duration", "30", "--timeout", "240"]
+OK, ERROR = 0, 2
+
+
+@pytest.fixture(autouse=True)
+def binaries():
+    need = ["sim_bridge", "risk_assessment", "planner", "controller", "perception", "recorder",
+            "fault_injector", "riskmerge"]
+    missing = [n for n in need if not (BIN_DIR / n).is_file()]
+    if missing:
+        pytest.fail(f"missing {missing} in {BIN_DIR}: cargo build -p riskmerge_nodes "
+                    "-p riskmerge_recorder --bins && cargo build")
+
+
+def stamp_ns(h: Any) -> int:
+    return h.stamp.sec * 1_000_000_000 + h.stamp.nanosec
+
+
+@dataclass
+class Seen:
+    """What the test's own DDS participant received, with each sample's source time (ns)."""
+
+    samples: dict[str, list[tuple[int, Any]]] = field(default_factory=dict)
+
+    def of(self, topic: str) -> list[tuple[int, Any]]:
+        return self.samples.get(topic, [])
+
+
+class Listener:
+    """Reads the suite's topics on a thread; `hooks` run on every new sample."""
+
+    TOPICS = {
+        "rt/planner/state": "riskmerge_msgs/PlannerState",
+        "rt/planner/events": "riskmerge_msgs/ManeuverEvent",
+        "rt/risk/merge": "riskmerge_msgs/MergeRisk",
+        "rt/perception/surroundings": "riskmerge_msgs/Surroundings",
+        "rt/diagnostics": "diagnostic_msgs/DiagnosticArray",
+        "rt/clock": "rosgraph_msgs/Clock",
+    }
+
+    def __init__(self, hooks: list[Callable[[str, Any], None]]) -> None:
+        from cyclonedds.core import Policy, Qos
+        from cyclonedds.domain import DomainParticipant
+        from cyclonedds.sub import DataReader
+        from cyclonedds.topic import Topic
+        from cyclonedds.util import duration
+
+        qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)),
+                  Policy.Durability.Volatile, Policy.History.KeepLast(5000), dds.XCDR1)
+        self.dp = DomainParticipant(suite.DOMAIN_ID)
+        self.readers = {
+            t: DataReader(self.dp, Topic(self.dp, t, dds.TYPES[ty]), qos=qos)
+            for t, ty in self.TOPICS.items()
+        }
+        self.seen = Seen()
+        self.hooks = hooks
+        self.stop = threading.Event()
+        self.error: BaseException | None = None
+        self.thread = threading.Thread(target=self.loop, daemon=True)
+        self.thread.start()
+
+    def loop(self) -> None:
+        try:
+            while not self.stop.is_set():
+                self.take()
+                time.sleep(0.005)
+            self.take()
+        except BaseException as e:  # reported by close()
+            self.error = e
+
+    def take(self) -> None:
+        for topic, r in self.readers.items():
+            for s in r.take(N=1000):
+                # Writers leaving show up as invalid samples (no data): skipped.
+                if not (hasattr(s, "header") or hasattr(s, "clock") or hasattr(s, "status")):
+                    continue
+                name = topic[3:]
+                self.seen.samples.setdefault(name, []).append(
+                    (s.sample_info.source_timestamp, s))
+                for h in self.hooks:
+                    h(name, s)
+
+    def close(self) -> Seen:
+        self.stop.set()
+        self.thread.join(timeout=10)
+        if self.error is not None:
+            raise self.error
+        return self.seen
+
+
+@dataclass
+class Run:
+    out: str
+    summary: dict[str, Any]
+    seen: Seen
+    log_dir: Path
+    bags: list[Path]
+    marks: dict[str, int]
+
+
+def run_suite(tmp_path: Path, *extra: str, hooks: list[Callable[..., None]] | None = None,
+              marks: dict[str, int] | None = None) -> Run:
+    """Runs the merge scenario with `extra` launch options; `hooks(topic, sample, ctx)` see
+    every sample (ctx: the log directory and `marks`, where hooks note wall times, ns)."""
+    log_dir = tmp_path / "logs"
+    marks = {} if marks is None else marks
+    ctx = {"log_dir": log_dir, "marks": marks}
+    hooks = hooks or []
+    listener = Listener([lambda t, s, h=h: h(t, s, ctx) for h in hooks])
+    p = subprocess.Popen([str(MERGE), "--no-build", *RUN, "--bag-dir", str(tmp_path),
+                          "--bag-name", "fault", "--log-dir", str(log_dir), *extra],
+                         env=suite.env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, start_new_session=True)
+    try:
+        out, err = p.communicate(timeout=300)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGINT)
+            p.communicate(timeout=30)
+        seen = listener.close()
+    assert p.returncode == 0, out + err
+    bags = [Path(ln.split("bag: ", 1)[1]) for ln in out.splitlines() if ln.startswith("bag: ")]
+    more = sorted(tmp_path.glob("fault_*"))
+    return Run(out + err, suite.summary_of(out), seen, log_dir, bags + more, marks)
+
+
+def pid_of(log_dir: Path, name: str) -> int:
+    pids = [int(ln.split()[0]) for ln in (log_dir / "pids").read_text().splitlines()
+            if ln.split()[1] == name]
+    assert pids, (log_dir / "pids").read_text()
+    return pids[-1]
+
+
+def kill_once(name: str, when: Callable[[str, Any], bool]) -> Callable[..., None]:
+    """A hook that SIGKILLs node `name` the first time `when(topic, sample)` holds."""
+    def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
+        if f"kill_{name}" in ctx["marks"] or not when(topic, s):
+            return
+        os.kill(pid_of(ctx["log_dir"], name), signal.SIGKILL)
+        ctx["marks"][f"kill_{name}"] = time.time_ns()
+    return hook
+
+
+def in_state_2(topic: str, s: Any) -> bool:
+    return topic == "planner/state" and s.state == STATE["STATE_PREPARE_MERGE"]
+
+
+# ---------------------------------------------------------------------------------------------
+# The assertions every fault shares
+# ---------------------------------------------------------------------------------------------
+
+def assert_safe_end(r: Run) -> None:
+    run = r.summary["run"]
+    assert run["collisions"] == 0, r.summary
+    assert "off" not in r.summary["outcome"], r.summary
+    assert r.summary["completed_run"], r.summary
+
+
+def assert_no_merge_on_stale_data(r: Run) -> int:
+    """Every maneuver start had a fresh, safe posterior published before it and fresh
+    surroundings with no stale sensor stream. Returns the number of maneuver starts."""
+    risks = r.seen.of("risk/merge")
+    surroundings = {stamp_ns(s.header): s for _, s in r.seen.of("perception/surroundings")}
+    starts = [(t, e) for t, e in r.seen.of("planner/events")
+              if e.event == EV["EVENT_MANEUVER_START"]]
+    for t_pub, e in starts:
+        k = stamp_ns(e.header)
+        before = [s for t, s in risks if t <= t_pub and stamp_ns(s.header) <= k]
+        assert before, f"maneuver start at {k / 1e9:.2f} s with no posterior published before it"
+        newest = max(before, key=lambda s: stamp_ns(s.header))
+        age = (k - stamp_ns(newest.header)) / 1e9
+        assert age <= FRESH_S + 1e-6, f"merged at {k / 1e9:.2f} s on a posterior {age:.3f} s old"
+        assert newest.safe_to_merge, newest
+        sur = surroundings.get(k)
+        assert sur is not None, f"no surroundings stamped {k / 1e9:.2f} s seen"
+        assert list(sur.stale_sensors) == [], (k / 1e9, sur.stale_sensors)
+    return len(starts)
+
+
+def statuses(r: Run, name: str) -> list[tuple[int, Any]]:
+    return [(t, st) for t, a in r.seen.of("diagnostics") for st in a.status if st.name == name]
+
+
+def assert_raised_and_cleared(r: Run, name: str, words: str, after_ns: int) -> tuple[int, int]:
+    """An ERROR of status `name` mentioning `words`, published after `after_ns`, then an OK.
+    Returns both publication times (ns)."""
+    st = statuses(r, name)
+    assert st, f"no status {name!r} seen"
+    raised = [t for t, s in st if t >= after_ns and s.level == ERROR and words in s.message]
+    assert raised, (name, words, [(t - after_ns, s.level, s.message) for t, s in st][-20:])
+    cleared = [t for t, s in st if t > raised[0] and s.level == OK]
+    assert cleared, (name, "never cleared", [(s.level, s.message) for t, s in st][-5:])
+    return raised[0], cleared[0]
+
+
+def assert_bag_valid(bag: Path, recover: bool = False) -> dict[str, int]:
+    riskmerge = str(BIN_DIR / "riskmerge")
+    if recover:
+        subprocess.run([riskmerge, "bag", "recover", str(bag)], check=True,
+                       capture_output=True, text=True, timeout=120)
+    info = subprocess.run([riskmerge, "bag", "info", "--json", str(bag)], capture_output=True,
+                          text=True, timeout=120)
+    assert info.returncode == 0, info.stderr
+    meta = json.loads(info.stdout)
+    assert meta["finished"] is True, meta
+    counts = {t["topic"]: t["count"] for t in meta["topics"] if t["count"] > 0}
+    files = sorted(bag.glob("*.mcap")) if bag.is_dir() else [bag]
+    decoded: dict[str, int] = {}
+    for f in files:
+        for m in read_ros2_messages(str(f)):
+            decoded[m.channel.topic] = decoded.get(m.channel.topic, 0) + 1
+    assert decoded == counts, (decoded, counts)
+    return counts
+
+
+def sim_time_of(r: Run, wall_ns: int) -> float:
+    """The sim time of the newest /clock published before `wall_ns`."""
+    before = [c for t, c in r.seen.of("clock") if t <= wall_ns]
+    assert before, "no /clock before the mark"
+    c = before[-1].clock
+    return c.sec + c.nanosec * 1e-9
+
+
+# ---------------------------------------------------------------------------------------------
+# The faults
+# ---------------------------------------------------------------------------------------------
+
+def test_risk_assessment_killed_in_state_2_and_respawned(tmp_path: Path) -> None:
+    r = run_suite(tmp_path, "--respawn", "--respawn-delay", "1.5",
+                  hooks=[kill_once("risk_assessment", in_state_2)])
+    assert "kill_risk_assessment" in r.marks, "the planner never entered State 2"
+    assert "respawned: risk_assessment 1" in r.out, r.out
+    assert_safe_end(r)
+    kill = r.marks["kill_risk_assessment"]
+    raised, cleared = assert_raised_and_cleared(r, "planner: inputs", "risk: stale", kill)
+    # Nothing merged between the kill and the first posterior of the new process.
+    first_new = min(t for t, s in r.seen.of("risk/merge") if t > kill + 1_000_000_000)
+    for t, e in r.seen.of("planner/events"):
+        if e.event == EV["EVENT_MANEUVER_START"]:
+            assert not kill < t < first_new, "merged while risk_assessment was down"
+    assert assert_no_merge_on_stale_data(r) == 1, "the AV merged once the risk node was back"
+    assert r.summary["run"]["completed"], r.summary
+    assert_bag_valid(r.bags[0])
+
+
+def test_thirty_percent_of_radar_messages_lost(tmp_path: Path) -> None:
+    drop = " ".join(f"-p sensors:radars.{side}.dropout_probability:=0.3"
+                    for side in ("front", "rear", "left", "right"))
+    r = run_suite(tmp_path, "--perception", "sensors", "--node-args", "sim_bridge", drop)
+    assert_safe_end(r)
+    # Three scans lost in a row (0.3³ per scan, 80 scans/s) leave a radar stale for a moment.
+    first = min(t for t, _ in r.seen.of("clock"))
+    assert_raised_and_cleared(r, "perception: sensors", "radar", first + 3_000_000_000)
+    assert_no_merge_on_stale_data(r)
+    # Once running, only radars go stale (the other sensors lose nothing).
+    stale = [s for _, s in r.seen.of("perception/surroundings")
+             if list(s.stale_sensors) and s.header.stamp.sec >= WARM_UP_S + 1]
+    assert stale, "no radar went stale"
+    assert all(n.startswith("radar") for s in stale for n in s.stale_sensors), stale[0]
+    assert_bag_valid(r.bags[0])
+
+
+def freeze_or_delay(topic: str, msg_type: str, mode: str, start: float, end: float,
+                    **params: Any) -> list[str]:
+    """The launch options relaying `topic` through a fault_injector (the writer remapped to
+    /faults<topic>)."""
+    p = [f"-p input_topic:=/faults{topic}", f"-p output_topic:={topic}",
+         f"-p type:={msg_type}", f"-p mode:={mode}", f"-p start_s:={start}",
+         f"-p end_s:={end}"] + [f"-p {k}:={v}" for k, v in params.items()]
+    return ["--fault", " ".join(p)]
+
+
+def test_gps_frozen(tmp_path: Path) -> None:
+    start, end = WARM_UP_S + 3.0, WARM_UP_S + 6.0
+    r = run_suite(tmp_path, "--perception", "sensors",
+                  "--node-args", "sim_bridge", "-r /sensors/gps/fix:=/faults/sensors/gps/fix",
+                  *freeze_or_delay("/sensors/gps/fix", "sensor_msgs/msg/NavSatFix", "freeze",
+                                   start, end))
+    assert_safe_end(r)
+    t0 = min(t for t, c in r.seen.of("clock") if c.clock.sec + c.clock.nanosec * 1e-9 >= start)
+    raised, cleared = assert_raised_and_cleared(r, "perception: sensors", "gps", t0)
+    assert sim_time_of(r, cleared) >= end, "cleared before the GPS came back"
+    frozen = [s for _, s in r.seen.of("perception/surroundings") if "gps" in s.stale_sensors]
+    assert frozen, "no surroundings listed the frozen GPS"
+    assert_no_merge_on_stale_data(r)
+    assert_bag_valid(r.bags[0])
+
+
+def test_posterior_delayed_500_ms(tmp_path: Path) -> None:
+    start, end = WARM_UP_S + 2.0, WARM_UP_S + 6.0
+    r = run_suite(tmp_path,
+                  "--node-args", "risk_assessment", "-r /risk/merge:=/faults/risk/merge",
+                  *freeze_or_delay("/risk/merge", "riskmerge_msgs/msg/MergeRisk", "delay",
+                                   start, end, delay_s=0.5))
+    assert_safe_end(r)
+    t0 = min(t for t, c in r.seen.of("clock") if c.clock.sec + c.clock.nanosec * 1e-9 >= start)
+    raised, cleared = assert_raised_and_cleared(r, "planner: inputs", "risk: stale", t0)
+    assert sim_time_of(r, cleared) >= end, "cleared while the posterior was still late"
+    # The posteriors the planner got in the window really were 0.5 s late.
+    late = [(t - stamp_ns(s.header)) / 1e9 for t, s in r.seen.of("risk/merge")
+            if start + 0.6 <= s.header.stamp.sec + s.header.stamp.nanosec * 1e-9 <= end - 0.1]
+    assert late and min(late) >= 0.45, late[:5]
+    assert assert_no_merge_on_stale_data(r) <= 1
+    assert_bag_valid(r.bags[0])
+
+
+def test_recorder_killed_and_respawned(tmp_path: Path) -> None:
+    def at_24s(topic: str, s: Any) -> bool:
+        return topic == "clock" and s.clock.sec >= WARM_UP_S + 4
+
+    r = run_suite(tmp_path, "--respawn", "--respawn-delay", "4",
+                  hooks=[kill_once("recorder", at_24s)])
+    assert "respawned: recorder 1" in r.out, r.out
+    assert_safe_end(r)
+    assert_no_merge_on_stale_data(r)
+    kill = r.marks["kill_recorder"]
+    raised, cleared = assert_raised_and_cleared(r, "sim_bridge: nodes", "recorder", kill)
+    first, second = tmp_path / "fault", tmp_path / "fault_1"
+    assert first.is_dir() and second.is_dir(), list(tmp_path.iterdir())
+    # The bag killed mid-run: recovered, it holds everything up to the chunk interval
+    # (0.5 s, config/recorder.param.yaml) before the kill.
+    counts = assert_bag_valid(first, recover=True)
+    killed_at = sim_time_of(r, kill)
+    last_clock = 0.0
+    for f in first.glob("*.mcap"):
+        for m in read_ros2_messages(str(f), topics=["/clock"]):
+            last_clock = max(last_clock, m.ros_msg.clock.sec + m.ros_msg.clock.nanosec * 1e-9)
+    assert last_clock >= killed_at - 0.5 - 0.2, (last_clock, killed_at)
+    assert counts["/clock"] > 100
+    # The new recorder's bag: complete from its start to the end of the run.
+    counts2 = assert_bag_valid(second)
+    assert counts2.get("/planner/events", 0) >= 1 and counts2["/clock"] > 100, counts2
