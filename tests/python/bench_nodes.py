@@ -133,16 +133,72 @@ def lockstep(perception: str) -> dict:
             **latencies(times, perception)}
 
 
+def steal_s() -> float | None:
+    """CPU time stolen from this virtual machine by its host so far, all CPUs (s), from
+    /proc/stat (None where there is none)."""
+    try:
+        fields = open("/proc/stat").readline().split()
+        return int(fields[8]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def start_probe(seconds: float) -> subprocess.Popen | None:
+    """The scheduling-jitter probe (crates/ros/examples/jitter_probe.rs) at SCHED_FIFO 13,
+    above every node of the suite (10, sim_bridge 11), when permitted."""
+    exe = os.environ.get("RISKMERGE_PROBE_BIN",
+                         str(tn.BIN_DIR / "examples" / "jitter_probe"))
+    if not os.access(exe, os.X_OK):
+        return None
+    cmd = [exe, str(seconds)]
+    chrt = shutil.which("chrt")
+    if chrt and subprocess.run([chrt, "-f", "13", "true"], capture_output=True).returncode == 0:
+        cmd = [chrt, "-f", "13", *cmd]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+
+
+def probe_result(probe: subprocess.Popen | None, times: dict, missed: list[int]) -> dict:
+    """The probe's figures, and for each missed control step (stamp ns) the longest
+    machine stall the probe saw within 100 ms of that step's deadline (its `/clock` write)."""
+    if probe is None:
+        return {"error": "jitter_probe not built (cargo build --release -p riskmerge_ros "
+                         "--example jitter_probe) or not found; set RISKMERGE_PROBE_BIN"}
+    out, _ = probe.communicate(timeout=120)
+    d = json.loads(out.strip().splitlines()[-1])
+    stalls = [(int(x["wall_ns"]), float(x["ms"])) for x in d.pop("stalls")]
+    clock = times["clock"]
+    ks = sorted(clock)
+    nxt = dict(zip(ks, ks[1:]))
+    near = []
+    for k in missed:
+        deadline = clock.get(nxt.get(k, k), 0)
+        close = [ms for w, ms in stalls if abs(w - deadline) < 100_000_000]
+        near.append({"step_s": k * 1e-9, "stall_ms": max(close) if close else None})
+    d["stalls_over_5ms_ms"] = sorted(round(ms, 1) for _, ms in stalls)
+    d["missed_steps_and_stalls"] = near
+    return d
+
+
 def realtime(seconds: float, perception: str, seed: int) -> dict:
     """50 Hz lane change (it runs to its time limit). In real time the planner and the
     controller use the newest input of their second stream, so the sensor -> command time
-    here may skip the same-stamp risk / state (the hops show it)."""
+    here may skip the same-stamp risk / state (the hops show it). The jitter probe runs
+    beside it: a machine stall (the virtual CPU preempted by its host) delays every process,
+    whatever its priority."""
+    probe = start_probe(seconds + 15.0)
+    steal0 = steal_s()
     s, times = run_collecting("lane_change.sh", ["--clock", "realtime", "--perception", perception,
                                                  "--warm-up", "20", "--duration", str(seconds),
                                                  "--seed", str(seed)])
+    control = tn.control_deadlines(times["clock"], times["command"])
+    ks = sorted(times["clock"])
+    missed = sorted([k for k, n in zip(ks, ks[1:]) if k in times["command"]
+                     and times["command"][k] >= times["clock"][n]]
+                    + [k for k in ks[:-1] if k not in times["command"]])
     return {"perception": perception, "sim_s": s["sim_time_s"], "outcome": s["outcome"],
-            "missed_steps": s["missed_steps"],
-            "control": tn.control_deadlines(times["clock"], times["command"]),
+            "missed_steps": s["missed_steps"], "control": control,
+            "machine_jitter": guarded(probe_result, probe, times, missed),
+            "cpu_steal_s": None if steal0 is None else round((steal_s() or 0.0) - steal0, 3),
             **latencies(times, perception)}
 
 

@@ -16,6 +16,7 @@ use riskmerge_control::ControllerConfig;
 use riskmerge_experiment::controller::ControllerStage;
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
+use riskmerge_nodes::boundary::check_surroundings;
 use riskmerge_nodes::lockstep::{Join, Progress, Seen, stamp_ns};
 use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
 use riskmerge_nodes::suite_params::{
@@ -38,6 +39,18 @@ fn safe_state(s: &Surroundings, suite: &SuiteParams) -> PlannerState {
         reason: "controller fail-safe: planner silent".to_owned(),
         ..PlannerState::default()
     }
+}
+
+/// The last-resort command: straight wheels, comfortable braking, stamped as `s`.
+fn hold(s: &Surroundings, suite: &SuiteParams) -> AckermannDriveStamped {
+    let mut c = AckermannDriveStamped {
+        header: s.header.clone(),
+        ..AckermannDriveStamped::default()
+    };
+    c.drive.steering_angle = 0.0;
+    c.drive.acceleration = -suite.safe_decel_mps2 as f32;
+    c.drive.speed = 0.0;
+    c
 }
 
 fn finite(c: &AckermannDriveStamped) -> bool {
@@ -121,15 +134,23 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
             if fail_safe {
                 rt.counters.fail_safe += 1;
             }
+            if let Err(e) = check_surroundings(&s) {
+                // Nothing of it can be trusted: straight wheels, comfortable braking.
+                rt.counters.rejected += 1;
+                rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
+                let c = hold(&s, &suite);
+                rt.counters.processed += 1;
+                command.publish(c.clone())?;
+                progress.done(k, c);
+                continue;
+            }
             let mut c = stage.step(&s, &state, &s.header.stamp);
             if !finite(&c) {
                 rt.counters.rejected += 1;
                 rt.warn("command", "non-finite command replaced by the safe command");
                 c = stage.step(&s, &safe_state(&s, &suite), &s.header.stamp);
                 if !finite(&c) {
-                    c.drive.steering_angle = 0.0;
-                    c.drive.acceleration = -suite.safe_decel_mps2 as f32;
-                    c.drive.speed = 0.0;
+                    c = hold(&s, &suite);
                 }
             }
             rt.counters.processed += 1;

@@ -18,6 +18,7 @@
 use std::time::{Duration, Instant};
 
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, MergeRisk, PlannerState, Surroundings};
+use riskmerge_nodes::boundary::{check_surroundings, unknown};
 use riskmerge_nodes::gaps::calibration_for;
 use riskmerge_nodes::lockstep::{Join, Progress, Seen, stamp_ns};
 use riskmerge_nodes::planning::{planner_setup, scenario};
@@ -123,6 +124,16 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
             Woke::First(Err(e)) | Woke::Second(Err(e)) => rt.read_error(&e),
             Woke::First(Ok((s, _))) => {
                 let k = stamp_ns(&s.header.stamp);
+                // An implausible message is replaced by "nothing known" (the cycle of its
+                // stamp still runs, fail-safe, so lockstep goes on).
+                let s = match check_surroundings(&s) {
+                    Ok(()) => s,
+                    Err(e) => {
+                        rt.counters.rejected += 1;
+                        rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
+                        unknown(&s)
+                    }
+                };
                 match progress.seen(k) {
                     Seen::Old => rt.old_input(surroundings.topic()),
                     Seen::Repeat(o) => {

@@ -19,6 +19,7 @@
 use std::time::Duration;
 
 use riskmerge_msgs::riskmerge_msgs::msg::{LaneChangeRisk, MergeRisk, Surroundings};
+use riskmerge_nodes::boundary::check_surroundings;
 use riskmerge_nodes::lane_change_risk::LaneChangeRiskStage;
 use riskmerge_nodes::lockstep::{Progress, Seen, stamp_ns};
 use riskmerge_nodes::planning::planner_setup;
@@ -85,6 +86,13 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
                     }
                     Seen::Fresh => {
                         rt.counters.processed += 1;
+                        if let Err(e) = check_surroundings(&s) {
+                            rt.counters.rejected += 1;
+                            rt.warn("input", &format!("{}: rejected: {e}", input.topic()));
+                            progress.done(ns_stamp, (None, None));
+                            rt.report(None)?;
+                            continue;
+                        }
                         let merge = match stage.step(&s) {
                             Ok(m) => {
                                 output.publish(m.clone())?;
