@@ -114,3 +114,21 @@ def test_override_out_of_range_names_the_argument(node: str):
     assert p.returncode == 2, f"exit {p.returncode}\n{p.stderr}"
     assert f"`-p {key}:={value}`" in p.stderr, p.stderr
     assert f"`{key}`" in p.stderr and f"allowed {allowed}" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize("arg,key,allowed", [
+    ("delay_s:=-1.0", "delay_s", "[0, 3600]"),
+    ("drop_probability:=1.5", "drop_probability", "[0, 1]"),
+    ("type:=sensor_msgs/msg/NavSatFx", "type", "a message type"),
+])
+def test_fault_injector_parameter_out_of_range(arg: str, key: str, allowed: str):
+    exe = BIN_DIR / "fault_injector"
+    if not exe.is_file():
+        pytest.fail(f"missing {exe}: cargo build -p riskmerge_nodes --bins")
+    required = ["-p", "input_topic:=/faults/x", "-p", "output_topic:=/x",
+                "-p", "type:=sensor_msgs/msg/NavSatFix", "-p", "mode:=drop"]
+    p = subprocess.run([str(exe), "--ros-args", *required, "-p", arg], capture_output=True,
+                       text=True, timeout=120, env=env())
+    out = p.stderr + p.stdout
+    assert p.returncode == 2, f"exit {p.returncode}\n{out}"
+    assert f"`-p {arg}`" in out and f"`{key}`" in out and allowed in out, out
