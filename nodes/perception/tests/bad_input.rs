@@ -13,47 +13,20 @@ use riskmerge_msgs::sensor_msgs::msg::{NavSatFix, NavSatStatus};
 use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs, Reason};
 use riskmerge_sensors::time::to_ros_time;
-use riskmerge_sensors::{SensorSuite, SensorsConfig};
-use riskmerge_sim::road::Road;
-use riskmerge_sim::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
 
-fn car(id: u32, x: f64, y: f64, speed: f64) -> VehicleSnapshot {
-    VehicleSnapshot {
-        id,
-        x,
-        y,
-        heading: 0.0,
-        speed,
-        accel: 0.0,
-        lane: None,
-        target_lane: None,
-        length: 4.8,
-        width: 1.9,
-        is_av: id == 0,
-        origin: Origin::Freeway,
-    }
-}
+mod common;
+use common::car;
 
 /// The good inputs of `steps` simulation steps of a simple scene (AV in lane 1).
 fn good_inputs(steps: u32) -> Vec<(f64, PerceptionInputs)> {
-    let road = Road::new(&ScenarioConfig::new(
-        ScenarioKind::Merge,
-        Condition::Uncongested,
-    ));
-    let mut s = SensorSuite::new(&SensorsConfig::default(), 11).expect("valid");
-    (1..=steps)
-        .map(|k| {
-            let t = f64::from(k) * 0.02;
-            let scene = [
-                car(0, 100.0 + 25.0 * t, 3.7, 25.0),
-                car(1, 130.0 + 24.0 * t, 3.7, 24.0),
-                car(2, 90.0 + 26.0 * t, 7.4, 26.0),
-                car(3, 60.0 + 26.0 * t, 7.4, 26.0),
-            ];
-            let f = s.step(&scene, &road, t);
-            (t, PerceptionInputs::from_sensors(f, None))
-        })
-        .collect()
+    common::inputs(steps, 11, |t| {
+        vec![
+            car(0, 100.0 + 25.0 * t, 3.7, 25.0),
+            car(1, 130.0 + 24.0 * t, 3.7, 24.0),
+            car(2, 90.0 + 26.0 * t, 7.4, 26.0),
+            car(3, 60.0 + 26.0 * t, 7.4, 26.0),
+        ]
+    })
 }
 
 fn header(frame: &str, t: f64) -> Header {

@@ -4,47 +4,19 @@
 //! messages do not, and the list clears as soon as the stream is back.
 
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs, Reason};
-use riskmerge_sensors::{SensorSuite, SensorsConfig};
-use riskmerge_sim::road::Road;
-use riskmerge_sim::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
+use riskmerge_sensors::SensorsConfig;
 
-fn car(id: u32, x: f64, y: f64, speed: f64) -> VehicleSnapshot {
-    VehicleSnapshot {
-        id,
-        x,
-        y,
-        heading: 0.0,
-        speed,
-        accel: 0.0,
-        lane: None,
-        target_lane: None,
-        length: 4.8,
-        width: 1.9,
-        is_av: id == 0,
-        origin: Origin::Freeway,
-    }
-}
+mod common;
+use common::car;
 
 /// The sensor messages of simulation steps `1..=steps` (0.02 s) of a simple scene.
 fn inputs(steps: u32) -> Vec<(f64, PerceptionInputs)> {
-    let road = Road::new(&ScenarioConfig::new(
-        ScenarioKind::Merge,
-        Condition::Uncongested,
-    ));
-    let mut s = SensorSuite::new(&SensorsConfig::default(), 5).expect("valid");
-    (1..=steps)
-        .map(|k| {
-            let t = f64::from(k) * 0.02;
-            let scene = [
-                car(0, 100.0 + 25.0 * t, 3.7, 25.0),
-                car(1, 130.0 + 24.0 * t, 3.7, 24.0),
-            ];
-            (
-                t,
-                PerceptionInputs::from_sensors(s.step(&scene, &road, t), None),
-            )
-        })
-        .collect()
+    common::inputs(steps, 5, |t| {
+        vec![
+            car(0, 100.0 + 25.0 * t, 3.7, 25.0),
+            car(1, 130.0 + 24.0 * t, 3.7, 24.0),
+        ]
+    })
 }
 
 #[test]
