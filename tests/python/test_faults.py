@@ -8,7 +8,9 @@ time at 50 Hz, recorded to MCAP, while a fault is injected for real:
   stamp and all, for 3 s;
 - the posterior is delayed by 500 ms: a `fault_injector` between risk_assessment and the
   planner holds every `/risk/merge` for 0.5 s, for 4 s;
-- the recorder is killed (SIGKILL) mid-run and respawned.
+- the recorder is killed (SIGKILL) mid-run and respawned;
+- perception is killed in State 2 and respawned 3 s later (the controller holds straight
+  wheels and brakes while no surroundings come).
 
 Each test asserts, from what a Cyclone DDS participant saw on the wire (independent of the
 nodes' own code):
@@ -92,6 +94,7 @@ class Listener:
         "rt/perception/surroundings": "riskmerge_msgs/Surroundings",
         "rt/diagnostics": "diagnostic_msgs/DiagnosticArray",
         "rt/clock": "rosgraph_msgs/Clock",
+        "rt/control/command": "ackermann_msgs/AckermannDriveStamped",
     }
 
     def __init__(self, hooks: list[Callable[[str, Any], None]]) -> None:
@@ -386,3 +389,22 @@ def test_recorder_killed_and_respawned(tmp_path: Path) -> None:
     # The new recorder's bag: complete from its start to the end of the run.
     counts2 = assert_bag_valid(second)
     assert counts2.get("/planner/events", 0) >= 1 and counts2["/clock"] > 100, counts2
+
+
+def test_perception_killed_in_state_2_and_respawned(tmp_path: Path) -> None:
+    r = run_suite(tmp_path, "--perception", "sensors", "--respawn", "--respawn-delay", "3",
+                  hooks=[kill_once("perception", in_state_2)])
+    assert "kill_perception" in r.marks, "the planner never entered State 2"
+    assert "respawned: perception 1" in r.out, r.out
+    assert_safe_end(r)
+    kill = r.marks["kill_perception"]
+    assert_raised_and_cleared(r, "controller: inputs", "perception silent", kill)
+    assert_raised_and_cleared(r, "planner: inputs", "surroundings: none", kill)
+    # While perception was down every command was the hold command.
+    back = min(t for t, _ in r.seen.of("perception/surroundings") if t > kill + 1_000_000_000)
+    outage = [c for t, c in r.seen.of("control/command") if kill + 200_000_000 < t < back]
+    assert len(outage) > 50, len(outage)
+    for c in outage:
+        assert c.drive.steering_angle == 0.0 and abs(c.drive.acceleration + 1.7) < 1e-6, c.drive
+    assert_no_merge_on_stale_data(r)
+    assert_bag_valid(r.bags[0])

@@ -8,7 +8,9 @@
 //! **Fail-safe**: with no planner state, or one older than `suite.planner_timeout_s`, the
 //! controller keeps its current lane and decelerates at `suite.safe_decel_mps2` (ERROR on
 //! `/diagnostics` until the planner is back). A non-finite command is never published: it
-//! is replaced by the same safe command.
+//! is replaced by the same safe command. With no `Surroundings` for
+//! `suite.planner_timeout_s` in real time (perception gone) it publishes the hold command
+//! (straight wheels, the same deceleration) every period, stamped with the node clock.
 
 use std::time::Duration;
 
@@ -24,7 +26,7 @@ use riskmerge_nodes::suite_params::{
 };
 use riskmerge_nodes::topics;
 use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
-use riskmerge_ros::setup_node;
+use riskmerge_ros::{RosTime, setup_node};
 use riskmerge_sim::ScenarioConfig;
 
 /// The planner state the controller uses when the planner is silent: keep the lane,
@@ -84,6 +86,9 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     let mut progress: Progress<AckermannDriveStamped> = Progress::default();
     let mut fail_safe = false;
     let timeout_ns = (suite.planner_timeout_s * 1e9) as i64;
+    let tick_ns = (1e9 / suite.rate_hz) as i64;
+    let mut last_hold_ns = i64::MIN / 2;
+    let mut silent = false;
     log::info!(
         "{} ready ({:?})",
         node.fully_qualified_name(),
@@ -92,7 +97,27 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     loop {
         match wait_two(&surroundings, &planner, &mut ticker, &ns.shutdown) {
             Woke::Shutdown => break,
-            Woke::Tick => {}
+            Woke::Tick => {
+                // Real time, perception silent: nothing to steer by, so straight wheels and
+                // comfortable braking, once per period, until surroundings come back.
+                if suite.clock_mode == ClockMode::Realtime {
+                    let now = rt.clock.now().nanos();
+                    let quiet = progress.last_stamp().map(|l| now - l);
+                    if quiet.is_some_and(|q| q > timeout_ns) && now > last_hold_ns + tick_ns {
+                        let mut s = Surroundings::default();
+                        s.header.stamp =
+                            riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now));
+                        s.header.frame_id = "base_link".to_owned();
+                        command.publish(hold(&s, &suite))?;
+                        last_hold_ns = now;
+                        silent = true;
+                        rt.warn(
+                            "silent",
+                            "no /perception/surroundings: holding straight wheels and braking",
+                        );
+                    }
+                }
+            }
             Woke::First(Err(e)) | Woke::Second(Err(e)) => rt.read_error(&e),
             Woke::First(Ok((s, _))) => {
                 let k = stamp_ns(&s.header.stamp);
@@ -156,8 +181,14 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
             rt.counters.processed += 1;
             command.publish(c.clone())?;
             progress.done(k, c);
+            silent = false;
         }
-        rt.report(fail_safe.then_some("planner silent: holding the lane and decelerating"))?;
+        let why = if silent {
+            Some("perception silent: straight wheels and braking")
+        } else {
+            fail_safe.then_some("planner silent: holding the lane and decelerating")
+        };
+        rt.report(why)?;
     }
     rt.flush()?;
     log::info!("stopping after {} cycles", rt.counters.processed);
