@@ -28,6 +28,8 @@ enum Cmd {
     Experiment(cmd::experiment::ExperimentArgs),
     /// MCAP bags: info, play, export --csv, recover.
     Bag(cmd::bag::BagArgs),
+    /// Soak: the merge experiment over many seeds with randomised conditions.
+    Soak(cmd::soak::SoakArgs),
 }
 
 fn main() -> ExitCode {
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
         Cmd::Fit(args) => cmd::fit::run(args),
         Cmd::Experiment(args) => cmd::experiment::run(args),
         Cmd::Bag(args) => cmd::bag::run(args),
+        Cmd::Soak(args) => cmd::soak::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

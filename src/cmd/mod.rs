@@ -4,6 +4,7 @@ pub mod bag;
 pub mod experiment;
 pub mod fit;
 pub mod risk;
+pub mod soak;
 
 /// Exit code for an error: 2 for bad input or configuration (the user can fix it), 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {

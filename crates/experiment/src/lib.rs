@@ -17,7 +17,10 @@
 //! - [`calibration`]: critical gaps G50/G85 from the simulator's human merges;
 //! - [`parallel`]: all runs on worker threads; [`result`]: runs, aggregates, JSON;
 //! - [`report`] and [`plots`]: `report.md` and the PNG figures; [`output`] writes them;
-//!   [`compare`]: the built-in vs SUMO section (another run's `summary.json` beside this one).
+//!   [`compare`]: the built-in vs SUMO section (another run's `summary.json` beside this one);
+//! - [`soak`]: many seeds with randomised demand, yielding share and sensor noise
+//!   ([`perturb`]), counting collisions and fail-safe activations; [`soak_report`] writes
+//!   its figures.
 //!
 //! Nothing reads a clock or iterates a hash map: the same seeds give the same bytes.
 #![warn(missing_docs)]
@@ -31,15 +34,18 @@ pub mod monitor;
 pub mod observe;
 pub mod output;
 pub mod parallel;
+pub mod perturb;
 pub mod plots;
 pub mod report;
 pub mod result;
 pub mod run;
+pub mod soak;
+pub mod soak_report;
 pub mod source;
 pub mod spec;
 
 pub use error::ExperimentError;
 pub use parallel::{Experiment, run_experiment, specs};
 pub use result::{Aggregate, RunResult, Summary};
-pub use run::run_one;
+pub use run::{run_one, run_perturbed};
 pub use spec::{ExperimentConfig, PerceptionKind, RunSpec, Strategy};

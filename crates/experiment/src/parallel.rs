@@ -28,7 +28,7 @@ pub struct Experiment {
 }
 
 /// Runs `f` over `items` on `jobs` threads; `done` is called after each item.
-fn pool<T: Sync, R: Send>(
+pub(crate) fn pool<T: Sync, R: Send>(
     items: &[T],
     jobs: usize,
     f: &(dyn Fn(&T) -> Result<R, ExperimentError> + Sync),

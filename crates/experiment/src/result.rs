@@ -14,7 +14,7 @@
 //! serde_json's shortest round-trip formatting, so the same runs give the same bytes.
 
 use riskmerge_planner::config::CriticalGaps;
-use riskmerge_sim::{BackendKind, Collision, Condition, ScenarioKind};
+use riskmerge_sim::{BackendKind, Collision, Condition, ScenarioKind, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 use crate::calibration::Calibration;
@@ -44,6 +44,17 @@ pub struct RunDetail {
     pub sim_time_s: f64,
     /// Simulation steps run.
     pub steps: u64,
+    /// Planner cycles whose output had `fail_safe` set (a stale, missing or invalid input
+    /// blocked a decision); counted by [`crate::run::run_one`].
+    pub fail_safe_cycles: u64,
+    /// Of those, the cycles after the first cycle without fail-safe (i.e. not start-up
+    /// cycles waiting for the first sensor messages).
+    pub fail_safe_after_start_cycles: u64,
+    /// Time of the last fail-safe cycle after the AV appeared (s), if any.
+    pub last_fail_safe_s: Option<f64>,
+    /// The terminal simulator outcome that ended the run (`None`: the maneuver ended and
+    /// its after-window elapsed), as recorded by [`crate::run::run_one`].
+    pub terminal: Option<StepOutcome>,
 }
 
 impl RunDetail {

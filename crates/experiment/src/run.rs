@@ -16,6 +16,7 @@ use riskmerge_sim::{
 use crate::controller::ControllerStage;
 use crate::error::ExperimentError;
 use crate::monitor::RunMonitor;
+use crate::perturb::Perturbation;
 use crate::result::RunResult;
 use crate::source::{GroundTruth, PerceptionSource, Sensors};
 
@@ -82,13 +83,32 @@ pub fn run_one(
     cfg: &ExperimentConfig,
     gaps: Option<CriticalGaps>,
 ) -> Result<RunResult, ExperimentError> {
-    let scfg = scenario_config(spec, cfg);
+    run_perturbed(spec, cfg, gaps, None)
+}
+
+/// [`run_one`] with the scenario and sensors changed by `perturbation` (`None`: exactly
+/// `run_one`). The result's detail also counts the planner's fail-safe cycles and keeps
+/// the terminal simulator outcome.
+pub fn run_perturbed(
+    spec: &RunSpec,
+    cfg: &ExperimentConfig,
+    gaps: Option<CriticalGaps>,
+    perturbation: Option<&Perturbation>,
+) -> Result<RunResult, ExperimentError> {
+    let mut scfg = scenario_config(spec, cfg);
+    if let Some(p) = perturbation {
+        p.apply_scenario(&mut scfg);
+    }
     let mut sim = open_backend(scfg.backend, &scfg, spec.seed, &scfg.sumo)?;
-    let mut source: Box<dyn PerceptionSource> = match cfg.perception {
-        PerceptionKind::GroundTruth => Box::new(GroundTruth),
-        PerceptionKind::Sensors => {
-            Box::new(Sensors::new(sim.as_ref(), spec.seed ^ SENSOR_NOISE_SEED)?)
-        }
+    let noise_seed = spec.seed ^ SENSOR_NOISE_SEED;
+    let mut source: Box<dyn PerceptionSource> = match (cfg.perception, perturbation) {
+        (PerceptionKind::GroundTruth, _) => Box::new(GroundTruth),
+        (PerceptionKind::Sensors, None) => Box::new(Sensors::new(sim.as_ref(), noise_seed)?),
+        (PerceptionKind::Sensors, Some(p)) => Box::new(Sensors::with_config(
+            sim.as_ref(),
+            &p.sensors(&riskmerge_sensors::SensorsConfig::default()),
+            noise_seed,
+        )?),
     };
     let mission = sim.mission();
     let pcfg = planner_config(spec, &cfg.planner, &mission)?;
@@ -107,6 +127,12 @@ pub fn run_one(
     let mut monitor = RunMonitor::new(*spec, cfg, &scfg, &mission);
     let mut final_state: u8;
     let mut step: u64 = 0;
+    let mut fail_safe_cycles: u64 = 0;
+    let mut last_fail_safe: Option<f64> = None;
+    // Start-up: the cycles before the first one without fail-safe (sensors not heard yet).
+    let mut inputs_seen = false;
+    let mut fail_safe_after_start: u64 = 0;
+    let mut end: Option<StepOutcome> = None;
     loop {
         let now = sim.time();
         let stamp = sec_to_stamp(now);
@@ -115,6 +141,13 @@ pub fn run_one(
         // the previous one age, as over DDS); ground truth is always finite.
         let r = risk.step(&s).ok();
         let p = planner.step(Some(&s), r.as_ref(), &stamp);
+        if p.output.fail_safe.is_some() {
+            fail_safe_cycles += 1;
+            fail_safe_after_start += u64::from(inputs_seen);
+            last_fail_safe = Some(now - sim.run_start_time());
+        } else {
+            inputs_seen = true;
+        }
         monitor.events(step, now, &p.events);
         monitor.sample(sim.as_ref(), step);
         let cmd = controller.step(&s, &p.state, &stamp);
@@ -129,8 +162,14 @@ pub fn run_one(
         step += 1;
         if outcome.is_terminal() || outcome == StepOutcome::InvalidCommand {
             monitor.terminal(&outcome);
+            end = Some(outcome);
             break;
         }
     }
-    Ok(monitor.finish(sim.as_ref(), final_state, step))
+    let mut result = monitor.finish(sim.as_ref(), final_state, step);
+    result.detail.fail_safe_cycles = fail_safe_cycles;
+    result.detail.last_fail_safe_s = last_fail_safe;
+    result.detail.fail_safe_after_start_cycles = fail_safe_after_start;
+    result.detail.terminal = end;
+    Ok(result)
 }

@@ -118,6 +118,7 @@ impl PerceptionSource for GroundTruth {
             front: perceived(&ego, front, sim),
             following: perceived(&ego, following, sim),
             lag2: perceived(&ego, lag2(sim, &ego, lag, target), sim),
+            stale_sensors: Vec::new(),
         })
     }
 }
@@ -136,8 +137,20 @@ impl Sensors {
     /// Sensors with their shipped configuration and noise seed `noise_seed`, perception
     /// with its shipped configuration and the map of `sim`'s road.
     pub fn new(sim: &dyn TrafficBackend, noise_seed: u64) -> Result<Self, ExperimentError> {
-        let sensors = riskmerge_sensors::SensorsConfig::default();
-        let suite = riskmerge_sensors::SensorSuite::new(&sensors, noise_seed)
+        Sensors::with_config(
+            sim,
+            &riskmerge_sensors::SensorsConfig::default(),
+            noise_seed,
+        )
+    }
+
+    /// Sensors configured by `sensors` (e.g. with scaled noise), otherwise as [`Sensors::new`].
+    pub fn with_config(
+        sim: &dyn TrafficBackend,
+        sensors: &riskmerge_sensors::SensorsConfig,
+        noise_seed: u64,
+    ) -> Result<Self, ExperimentError> {
+        let suite = riskmerge_sensors::SensorSuite::new(sensors, noise_seed)
             .map_err(|e| ExperimentError::Perception(e.to_string()))?;
         let mut cfg = riskmerge_perception::PerceptionConfig::default();
         let road = sim.road();
