@@ -19,6 +19,7 @@ perception:
       altitude_m: 250.0
       road_heading_rad: 0.0
     ego_length_m: 5.0
+    neighbour_width_m: 1.8
     radars:
       front:
         frame_id: "radar_front"

@@ -177,6 +177,10 @@ pub struct PerceptionConfig {
     pub origin: GeoOrigin,
     /// AV length (m).
     pub ego_length_m: f64,
+    /// Width assumed for every tracked vehicle (m): a track is in every lane that its
+    /// centre ± half of this reaches, so a vehicle straddling two lanes (changing lanes)
+    /// is a neighbour in both **[choice]**. Radar tracks carry no reliable width.
+    pub neighbour_width_m: f64,
     /// Radar mounts.
     pub radars: RadarFrames,
     /// The AV's own sensors.
@@ -203,6 +207,7 @@ impl Default for PerceptionConfig {
             map: MapConfig::default(),
             origin: s.gps.origin,
             ego_length_m: 5.0,
+            neighbour_width_m: 1.8,
             radars: RadarFrames {
                 front: frame(&s.radars.front),
                 rear: frame(&s.radars.rear),
@@ -278,6 +283,11 @@ impl NodeConfig for PerceptionConfig {
         });
         c.group("origin", |c| check_origin(c, &self.origin));
         c.range("ego_length_m", self.ego_length_m, Range::closed(1.0, 30.0));
+        c.range(
+            "neighbour_width_m",
+            self.neighbour_width_m,
+            Range::closed(0.0, 5.0),
+        );
         c.group("radars", |c| {
             for (name, r) in ["front", "rear", "left", "right"]
                 .iter()

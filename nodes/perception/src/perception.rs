@@ -435,7 +435,13 @@ impl Perception {
             lag2,
             front,
             following,
-        } = roles::assign(map, &self.tracker.confirmed(now), &view, target);
+        } = roles::assign(
+            map,
+            &self.tracker.confirmed(now),
+            &view,
+            target,
+            self.cfg.neighbour_width_m,
+        );
         out.lead = sane(lead);
         out.lag = sane(lag);
         out.lag2 = sane(lag2);
