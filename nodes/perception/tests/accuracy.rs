@@ -41,17 +41,25 @@ struct RoleStats {
     accel: Stats,
 }
 
-/// Truth role: the nearest vehicle of `lane` ahead (`ahead`) or behind the AV, `skip` more.
+/// Truth role: the nearest vehicle in `lane` ahead (`ahead`) or behind the AV, `skip`
+/// more. "In the lane" is by true footprint: the vehicle's lateral extent (true y ± half its
+/// true width) reaches into the lane's band, so a vehicle changing lanes is in both — the
+/// rule perception follows with an assumed width (the simulator's own lane index switches
+/// to the target lane at the start of a lane change, which no sensor can see).
 fn truth_role(
     all: &[VehicleSnapshot],
     ego: &VehicleSnapshot,
     lane: u8,
+    lane_width: f64,
     ahead: bool,
     skip: usize,
 ) -> Option<(VehicleSnapshot, f64)> {
+    let reaches = |v: &VehicleSnapshot| {
+        (v.y - f64::from(lane) * lane_width).abs() < lane_width / 2.0 + v.width / 2.0
+    };
     let mut v: Vec<&VehicleSnapshot> = all
         .iter()
-        .filter(|v| !v.is_av && v.lane == Some(lane) && (v.x >= ego.x) == ahead)
+        .filter(|v| !v.is_av && reaches(v) && (v.x >= ego.x) == ahead)
         .collect();
     v.sort_by(|a, b| (a.x - ego.x).abs().total_cmp(&(b.x - ego.x).abs()));
     let t = *v.get(skip)?;
@@ -214,11 +222,11 @@ fn run(setup: &Setup, cmd: impl Fn(f64) -> EgoCommand) -> Run {
         }
         let cur = lane;
         let roles: [(Option<(VehicleSnapshot, f64)>, &PerceivedVehicle); 5] = [
-            (truth_role(&all, &ego, target, true, 0), &out.lead),
-            (truth_role(&all, &ego, target, false, 0), &out.lag),
-            (truth_role(&all, &ego, target, false, 1), &out.lag2),
-            (truth_role(&all, &ego, cur, true, 0), &out.front),
-            (truth_role(&all, &ego, cur, false, 0), &out.following),
+            (truth_role(&all, &ego, target, w, true, 0), &out.lead),
+            (truth_role(&all, &ego, target, w, false, 0), &out.lag),
+            (truth_role(&all, &ego, target, w, false, 1), &out.lag2),
+            (truth_role(&all, &ego, cur, w, true, 0), &out.front),
+            (truth_role(&all, &ego, cur, w, false, 0), &out.following),
         ];
         for (st, (truth, p)) in r.roles.iter_mut().zip(roles) {
             // Only vehicles within the sensors' reach count as "should be seen".
