@@ -143,29 +143,44 @@ def steal_s() -> float | None:
         return None
 
 
-def start_probe(seconds: float) -> subprocess.Popen | None:
-    """The scheduling-jitter probe (crates/ros/examples/jitter_probe.rs) at SCHED_FIFO 13,
-    above every node of the suite (10, sim_bridge 11), when permitted."""
+def start_probe(seconds: float) -> list[subprocess.Popen]:
+    """The scheduling-jitter probe (crates/ros/examples/jitter_probe.rs), one pinned to each
+    CPU (a virtual CPU preempted by its host stalls only what runs on it), at SCHED_FIFO
+    13, above every node of the suite (10, sim_bridge 11), when permitted."""
     exe = os.environ.get("RISKMERGE_PROBE_BIN",
                          str(tn.BIN_DIR / "examples" / "jitter_probe"))
     if not os.access(exe, os.X_OK):
-        return None
-    cmd = [exe, str(seconds)]
-    chrt = shutil.which("chrt")
-    if chrt and subprocess.run([chrt, "-f", "13", "true"], capture_output=True).returncode == 0:
-        cmd = [chrt, "-f", "13", *cmd]
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+        return []
+    chrt, taskset = shutil.which("chrt"), shutil.which("taskset")
+    rt = bool(chrt) and subprocess.run([chrt, "-f", "13", "true"],
+                                       capture_output=True).returncode == 0
+    probes = []
+    for cpu in sorted(os.sched_getaffinity(0)):
+        cmd = [exe, str(seconds)]
+        if rt:
+            cmd = [chrt, "-f", "13", *cmd]
+        if taskset:
+            cmd = [taskset, "-c", str(cpu), *cmd]
+        probes.append(subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True))
+    return probes
 
 
-def probe_result(probe: subprocess.Popen | None, times: dict, missed: list[int]) -> dict:
-    """The probe's figures, and for each missed control step (stamp ns) the longest
-    machine stall the probe saw within 100 ms of that step's deadline (its `/clock` write)."""
-    if probe is None:
+def probe_result(probes: list[subprocess.Popen], times: dict, missed: list[int]) -> dict:
+    """The probes' figures (worst over the CPUs), and for each missed control step (stamp
+    ns) the longest stall a probe saw within 100 ms of that step's deadline (its `/clock`
+    write)."""
+    if not probes:
         return {"error": "jitter_probe not built (cargo build --release -p riskmerge_ros "
                          "--example jitter_probe) or not found; set RISKMERGE_PROBE_BIN"}
-    out, _ = probe.communicate(timeout=120)
-    d = json.loads(out.strip().splitlines()[-1])
-    stalls = [(int(x["wall_ns"]), float(x["ms"])) for x in d.pop("stalls")]
+    runs = [json.loads(p.communicate(timeout=120)[0].strip().splitlines()[-1]) for p in probes]
+    stalls = [(int(x["wall_ns"]), float(x["ms"])) for r in runs for x in r.pop("stalls")]
+    d = {"cpus": len(runs), "seconds": runs[0]["seconds"],
+         "wakeups": sum(r["wakeups"] for r in runs),
+         "late_p50_us": max(r["late_p50_us"] for r in runs),
+         "late_p99_us": max(r["late_p99_us"] for r in runs),
+         "late_max_us": max(r["late_max_us"] for r in runs),
+         "over_5ms": sum(r["over_5ms"] for r in runs),
+         "over_20ms": sum(r["over_20ms"] for r in runs)}
     clock = times["clock"]
     ks = sorted(clock)
     nxt = dict(zip(ks, ks[1:]))
