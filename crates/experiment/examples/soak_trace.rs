@@ -23,7 +23,7 @@ use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
 use riskmerge_planner::stage::{PlannerStage, StageConfig};
 use riskmerge_risk::stage::{RiskStage, sec_to_stamp};
 use riskmerge_sensors::SensorsConfig;
-use riskmerge_sim::{EGO_ID, EgoCommand, ScenarioKind, Sim, StepOutcome};
+use riskmerge_sim::{EgoCommand, ScenarioKind, Sim, StepOutcome};
 
 fn nb(p: &PerceivedVehicle) -> String {
     if p.present {
@@ -127,25 +127,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{r}");
     }
     println!("# outcome: {outcome:?}");
-    if let StepOutcome::Collision(c) = outcome {
-        let ego = sim.ego().ok_or("no ego")?;
-        let other = if c.a == EGO_ID { c.b } else { c.a };
-        if let Some(v) = sim.vehicle(other) {
-            println!(
-                "# hit vehicle {} (lane {:?}, target {:?}): dx = {:.2} m, dy = {:.2} m, v = {:.2}, a = {:.2}; AV v = {:.2}, y = {:.2}, psi = {:.3}, lane {:?}",
-                v.id,
-                v.lane,
-                v.target_lane,
-                v.x - ego.x,
-                v.y - ego.y,
-                v.speed,
-                v.accel,
-                ego.speed,
-                ego.y,
-                ego.heading,
-                ego.lane
-            );
-        }
+    if let StepOutcome::Collision(c) = outcome
+        && let Some(line) = riskmerge_experiment::trace::collision_line(&sim, &c)
+    {
+        println!("{line}");
     }
     Ok(())
 }

@@ -17,7 +17,7 @@ use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy};
 use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
 use riskmerge_planner::stage::{PlannerStage, StageConfig};
 use riskmerge_risk::stage::{RiskStage, sec_to_stamp};
-use riskmerge_sim::{Condition, EGO_ID, EgoCommand, ScenarioKind, Sim, StepOutcome};
+use riskmerge_sim::{Condition, EgoCommand, ScenarioKind, Sim, StepOutcome};
 
 fn nb(p: &PerceivedVehicle) -> String {
     if p.present {
@@ -126,24 +126,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         println!("{r}");
     }
     println!("# outcome: {outcome:?}; merge end x = {merge_end:?}");
-    if let StepOutcome::Collision(c) = outcome {
-        let ego = sim.ego().ok_or("no ego")?;
-        let other = if c.a == EGO_ID { c.b } else { c.a };
-        if let Some(v) = sim.vehicle(other) {
-            println!(
-                "# hit vehicle {} (lane {:?}, target {:?}): dx = {:.2} m, dy = {:.2} m, v = {:.2}, a = {:.2}; AV v = {:.2}, y = {:.2}, psi = {:.3}",
-                v.id,
-                v.lane,
-                v.target_lane,
-                v.x - ego.x,
-                v.y - ego.y,
-                v.speed,
-                v.accel,
-                ego.speed,
-                ego.y,
-                ego.heading
-            );
-        }
+    if let StepOutcome::Collision(c) = outcome
+        && let Some(line) = riskmerge_experiment::trace::collision_line(&sim, &c)
+    {
+        println!("{line}");
     }
     Ok(())
 }

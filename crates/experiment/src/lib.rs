@@ -43,6 +43,7 @@ pub mod soak;
 pub mod soak_report;
 pub mod source;
 pub mod spec;
+pub mod trace;
 
 pub use error::ExperimentError;
 pub use parallel::{Experiment, run_experiment, specs};
