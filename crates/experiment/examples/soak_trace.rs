@@ -14,14 +14,13 @@
 use std::collections::VecDeque;
 
 use riskmerge_experiment::calibration::calibrate;
-use riskmerge_experiment::controller::ControllerStage;
-use riskmerge_experiment::run::{SENSOR_NOISE_SEED, planner_config, scenario_config};
+use riskmerge_experiment::run::{SENSOR_NOISE_SEED, scenario_config};
 use riskmerge_experiment::soak::draw;
 use riskmerge_experiment::source::{GroundTruth, PerceptionSource, Sensors};
+use riskmerge_experiment::trace::{Cycle, Stack};
 use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy};
 use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
-use riskmerge_planner::stage::{PlannerStage, StageConfig};
-use riskmerge_risk::stage::{RiskStage, sec_to_stamp};
+use riskmerge_risk::stage::sec_to_stamp;
 use riskmerge_sensors::SensorsConfig;
 use riskmerge_sim::{EgoCommand, ScenarioKind, Sim, StepOutcome};
 
@@ -55,22 +54,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut sim = Sim::new(&scfg, seed)?;
     let sensors = d.perturbation.sensors(&SensorsConfig::default());
     let mut source = Sensors::with_config(&sim, &sensors, seed ^ SENSOR_NOISE_SEED)?;
-    let mission = sim.mission();
-    let pcfg = planner_config(&spec, &cfg.planner, &mission)?;
-    let mut planner = PlannerStage::new(
-        pcfg,
-        StageConfig {
-            ego_length_m: cfg.controller.vehicle.length,
-            neighbour_length_m: cfg.neighbour_length_m,
-            scenario_label: spec.label(),
-            seed,
-        },
-    )?;
-    if strategy != Strategy::Risk {
-        planner.set_critical_gaps(calibrate(d.condition, &cfg)?.gaps);
-    }
-    let mut risk = RiskStage::new(cfg.risk.clone())?;
-    let mut controller = ControllerStage::new(&cfg.controller, scfg.road.lane_width)?;
+    let gaps = if strategy == Strategy::Risk {
+        None
+    } else {
+        Some(calibrate(d.condition, &cfg)?.gaps)
+    };
+    let mut stack = Stack::new(&spec, &cfg, &sim, gaps)?;
     let keep = (keep_s / scfg.dt).round() as usize;
     let mut rows: VecDeque<String> = VecDeque::new();
     let outcome = loop {
@@ -78,9 +67,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let stamp = sec_to_stamp(now);
         let s = source.surroundings(&sim, &stamp)?;
         let truth = GroundTruth.surroundings(&sim, &stamp)?;
-        let r = risk.step(&s).ok();
-        let p = planner.step(Some(&s), r.as_ref(), &stamp);
-        let cmd = controller.step(&s, &p.state, &stamp);
+        let Cycle {
+            risk: r,
+            planner: p,
+            command: cmd,
+        } = stack.step(&s, &stamp);
         let ego = sim.ego().ok_or("no ego")?;
         let (pl, pg) = r.as_ref().map_or((f64::NAN, f64::NAN), |r| {
             (r.lead.posterior, r.lag.posterior)

@@ -10,13 +10,12 @@
 
 use std::collections::VecDeque;
 
-use riskmerge_experiment::controller::ControllerStage;
-use riskmerge_experiment::run::{planner_config, scenario_config};
+use riskmerge_experiment::run::scenario_config;
 use riskmerge_experiment::source::{GroundTruth, PerceptionSource};
+use riskmerge_experiment::trace::{Cycle, Stack};
 use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy};
 use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
-use riskmerge_planner::stage::{PlannerStage, StageConfig};
-use riskmerge_risk::stage::{RiskStage, sec_to_stamp};
+use riskmerge_risk::stage::sec_to_stamp;
 use riskmerge_sim::{Condition, EgoCommand, ScenarioKind, Sim, StepOutcome};
 
 fn nb(p: &PerceivedVehicle) -> String {
@@ -48,19 +47,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cfg = ExperimentConfig::default();
     let scfg = scenario_config(&spec, &cfg);
     let mut sim = Sim::new(&scfg, seed)?;
-    let mission = sim.mission();
-    let pcfg = planner_config(&spec, &cfg.planner, &mission)?;
-    let mut planner = PlannerStage::new(
-        pcfg,
-        StageConfig {
-            ego_length_m: cfg.controller.vehicle.length,
-            neighbour_length_m: cfg.neighbour_length_m,
-            scenario_label: spec.label(),
-            seed,
-        },
-    )?;
-    let mut risk = RiskStage::new(cfg.risk.clone())?;
-    let mut controller = ControllerStage::new(&cfg.controller, scfg.road.lane_width)?;
+    let mut stack = Stack::new(&spec, &cfg, &sim, None)?;
     let mut source = GroundTruth;
     let merge_end = sim.road().merge_end_x();
     let keep = (keep_s / scfg.dt).round() as usize;
@@ -69,9 +56,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let now = sim.time();
         let stamp = sec_to_stamp(now);
         let s = source.surroundings(&sim, &stamp)?;
-        let r = risk.step(&s).ok();
-        let p = planner.step(Some(&s), r.as_ref(), &stamp);
-        let cmd = controller.step(&s, &p.state, &stamp);
+        let Cycle {
+            risk: r,
+            planner: p,
+            command: cmd,
+        } = stack.step(&s, &stamp);
         let ego = sim.ego().ok_or("no ego")?;
         let lag_own = if s.lag.present {
             sim.vehicle(s.lag.track_id)
