@@ -33,3 +33,30 @@ fn merge_gate_lane_need_covers_the_s_curve_at_the_steering_bound() {
     assert!((10.8..=10.9).contains(&s_curve), "{s_curve}");
     assert!(need >= s_curve, "gate needs {need} m < S-curve {s_curve} m");
 }
+
+/// The planner's input cycle is the period of the slowest sensor behind the surroundings
+/// (config/planner.param.yaml `input_period_s`), so its freshness bound is that many of
+/// the sensors' own cycles.
+#[test]
+fn planner_input_period_is_the_slowest_sensor_period() {
+    let s = riskmerge_sensors::SensorsConfig::default();
+    let r = &s.radars;
+    let slowest = [
+        s.camera_left.rate_hz,
+        s.camera_right.rate_hz,
+        s.gps.rate_hz,
+        s.odometry.rate_hz,
+        r.front.rate_hz,
+        r.rear.rate_hz,
+        r.left.rate_hz,
+        r.right.rate_hz,
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min);
+    let p = PlannerConfig::default();
+    assert!(
+        (p.input_period_s - 1.0 / slowest).abs() < 1e-12,
+        "planner input_period_s {} s, slowest sensor {slowest} Hz",
+        p.input_period_s
+    );
+}

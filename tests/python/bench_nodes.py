@@ -206,10 +206,8 @@ def realtime(seconds: float, perception: str, seed: int) -> dict:
                                                  "--warm-up", "20", "--duration", str(seconds),
                                                  "--seed", str(seed)])
     control = tn.control_deadlines(times["clock"], times["command"])
-    ks = sorted(times["clock"])
-    missed = sorted([k for k, n in zip(ks, ks[1:]) if k in times["command"]
-                     and times["command"][k] >= times["clock"][n]]
-                    + [k for k in ks[:-1] if k not in times["command"]])
+    late, missing = tn.late_and_missing(times["clock"], times["command"])
+    missed = sorted(late + missing)
     return {"perception": perception, "sim_s": s["sim_time_s"], "outcome": s["outcome"],
             "missed_steps": s["missed_steps"], "control": control,
             "machine_jitter": guarded(probe_result, probe, times, missed),

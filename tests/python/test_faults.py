@@ -52,8 +52,11 @@ BIN_DIR = dds.BIN_DIR
 MERGE = REPO / "launch-scripts" / "merge.sh"
 EV = suite.msg_constants("riskmerge_msgs", "ManeuverEvent")
 STATE = suite.msg_constants("riskmerge_msgs", "PlannerState")
-# The planner's freshness bound: freshness_cycles × input_period_s of config/planner.param.yaml.
-FRESH_S = 0.3
+# The planner's freshness bound, freshness_cycles × input_period_s (0.3 s shipped), and the
+# controller's fail-safe deceleration, from the shipped parameter files.
+_PLANNER = suite.shipped_params("planner.param.yaml", "planner")
+FRESH_S = _PLANNER["freshness_cycles"] * _PLANNER["input_period_s"]
+SAFE_DECEL = suite.shipped_params("suite.param.yaml", "/**")["suite"]["safe_decel_mps2"]
 WARM_UP_S = 20.0
 RUN = ["--clock", "realtime", "--condition", "congested", "--seed", "3",
        "--warm-up", str(WARM_UP_S), "--duration", "30", "--timeout", "240"]
@@ -405,6 +408,6 @@ def test_perception_killed_in_state_2_and_respawned(tmp_path: Path) -> None:
     outage = [c for t, c in r.seen.of("control/command") if kill + 200_000_000 < t < back]
     assert len(outage) > 50, len(outage)
     for c in outage:
-        assert c.drive.steering_angle == 0.0 and abs(c.drive.acceleration + 1.7) < 1e-6, c.drive
+        assert c.drive.steering_angle == 0.0 and abs(c.drive.acceleration + SAFE_DECEL) < 1e-6, c.drive
     assert_no_merge_on_stale_data(r)
     assert_bag_valid(r.bags[0])

@@ -121,6 +121,11 @@ def test_lockstep_suite_equals_in_process_runner(condition: str, strategy: str, 
 # Independent merge-risk computation (METHOD §1-4)
 # ---------------------------------------------------------------------------------------------
 
+def shipped_params(file: str, node: str) -> dict[str, Any]:
+    """The `ros__parameters` of `node` in the shipped config/<file>."""
+    return yaml.safe_load((REPO / "config" / file).read_text())[node]["ros__parameters"]
+
+
 RISK_CFG = yaml.safe_load((REPO / "config" / "risk_assessment.param.yaml").read_text())[
     "risk_assessment"]["ros__parameters"]
 
@@ -176,15 +181,21 @@ def stamp_key(h: Any) -> int:
     return h.stamp.sec * 1_000_000_000 + h.stamp.nanosec
 
 
-def control_deadlines(t_clock: dict[int, int], t_cmd: dict[int, int]) -> dict[str, Any]:
-    """Real-time control misses, from DDS source timestamps (ns) per stamp: step k's
-    `/control/command` must be written before sim_bridge writes step k+1 (`/clock` t_{k+1});
-    a later or missing command is a missed control step (sim_bridge holds the previous
-    command one more step)."""
+def late_and_missing(t_clock: dict[int, int], t_cmd: dict[int, int]) -> tuple[list[int], list[int]]:
+    """The stamps (ns) of real-time control misses, from DDS source timestamps (ns) per
+    stamp: step k's `/control/command` must be written before sim_bridge writes step k+1
+    (`/clock` t_{k+1}); a later one is late, none is missing (sim_bridge then holds the
+    previous command one more step)."""
     ks = sorted(t_clock)
     late = [k for k, n in zip(ks, ks[1:]) if k in t_cmd and t_cmd[k] >= t_clock[n]]
     missing = [k for k in ks[:-1] if k not in t_cmd]
-    return {"steps": max(0, len(ks) - 1), "late": len(late), "missing": len(missing),
+    return late, missing
+
+
+def control_deadlines(t_clock: dict[int, int], t_cmd: dict[int, int]) -> dict[str, Any]:
+    """Counts of the real-time control misses ([`late_and_missing`])."""
+    late, missing = late_and_missing(t_clock, t_cmd)
+    return {"steps": max(0, len(t_clock) - 1), "late": len(late), "missing": len(missing),
             "missed": len(late) + len(missing),
             "first_missed_s": [k * 1e-9 for k in sorted(late + missing)[:5]]}
 

@@ -277,6 +277,36 @@ mod tests {
         p
     }
 
+    /// `config/suite.param.yaml` and `SuiteParams::default()` are two copies of the
+    /// defaults: they must hold the same keys and values.
+    #[test]
+    fn shipped_suite_file_equals_the_defaults() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../config/suite.param.yaml");
+        let text = std::fs::read_to_string(path).unwrap();
+        let mut shipped = ParamFile::parse(&text, path)
+            .unwrap()
+            .params_for("/any_node");
+        assert!(matches!(
+            shipped.remove("use_sim_time").map(|p| p.value),
+            Some(ParamValue::Bool(true))
+        ));
+        let shipped = take_group(&mut shipped, "suite");
+        assert_eq!(
+            from_params::<SuiteParams>(&shipped).unwrap(),
+            SuiteParams::default()
+        );
+        let generated = generated_defaults::<SuiteParams>().unwrap();
+        let generated = ParamFile::parse(&generated, "generated")
+            .unwrap()
+            .params_for("/suite");
+        let keys = |s: &ParamSet| {
+            let mut k: Vec<String> = s.iter().map(|(k, _)| k.to_owned()).collect();
+            k.sort();
+            k
+        };
+        assert_eq!(keys(&shipped), keys(&generated));
+    }
+
     #[test]
     fn suite_keys_and_use_sim_time_are_split_off() {
         let f = write(

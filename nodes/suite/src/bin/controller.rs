@@ -18,6 +18,7 @@ use riskmerge_control::ControllerConfig;
 use riskmerge_experiment::controller::ControllerStage;
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
+use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_nodes::boundary::check_surroundings;
 use riskmerge_nodes::lockstep::{Join, Progress, Seen, stamp_ns};
 use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
@@ -26,6 +27,7 @@ use riskmerge_nodes::suite_params::{
 };
 use riskmerge_nodes::topics;
 use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
+use riskmerge_perception::OUTPUT_FRAME_ID;
 use riskmerge_ros::{RosTime, setup_node};
 use riskmerge_sim::ScenarioConfig;
 
@@ -43,15 +45,13 @@ fn safe_state(s: &Surroundings, suite: &SuiteParams) -> PlannerState {
     }
 }
 
-/// The last-resort command: straight wheels, comfortable braking, stamped as `s`.
-fn hold(s: &Surroundings, suite: &SuiteParams) -> AckermannDriveStamped {
+/// The last-resort command: straight wheels, comfortable braking, stamped `header`.
+fn hold(header: Header, suite: &SuiteParams) -> AckermannDriveStamped {
     let mut c = AckermannDriveStamped {
-        header: s.header.clone(),
+        header,
         ..AckermannDriveStamped::default()
     };
-    c.drive.steering_angle = 0.0;
     c.drive.acceleration = -suite.safe_decel_mps2 as f32;
-    c.drive.speed = 0.0;
     c
 }
 
@@ -104,11 +104,11 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
                     let now = rt.clock.now().nanos();
                     let quiet = progress.last_stamp().map(|l| now - l);
                     if quiet.is_some_and(|q| q > timeout_ns) && now > last_hold_ns + tick_ns {
-                        let mut s = Surroundings::default();
-                        s.header.stamp =
-                            riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now));
-                        s.header.frame_id = "base_link".to_owned();
-                        command.publish(hold(&s, &suite))?;
+                        let header = Header {
+                            stamp: riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now)),
+                            frame_id: OUTPUT_FRAME_ID.to_owned(),
+                        };
+                        command.publish(hold(header, &suite))?;
                         last_hold_ns = now;
                         silent = true;
                         rt.warn(
@@ -163,7 +163,7 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
                 // Nothing of it can be trusted: straight wheels, comfortable braking.
                 rt.counters.rejected += 1;
                 rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
-                let c = hold(&s, &suite);
+                let c = hold(s.header.clone(), &suite);
                 rt.counters.processed += 1;
                 command.publish(c.clone())?;
                 progress.done(k, c);
@@ -175,7 +175,7 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
                 rt.warn("command", "non-finite command replaced by the safe command");
                 c = stage.step(&s, &safe_state(&s, &suite), &s.header.stamp);
                 if !finite(&c) {
-                    c = hold(&s, &suite);
+                    c = hold(s.header.clone(), &suite);
                 }
             }
             rt.counters.processed += 1;
