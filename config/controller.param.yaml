@@ -32,3 +32,10 @@ controller:
       solver_tolerance: 0.000001  # Clarabel gap/feasibility tolerance (abs and rel)
       solver_max_iterations: 50   # Clarabel iteration limit
       warm_start: true            # linearise about the previous solution shifted by one step
+    cut_in:                       # defensive speed next to a merge lane [choice: not in METHOD]
+      enabled: true               # limit the speed for the nearest vehicle ahead in the merge lane
+      reaction_s: 2.0             # s: its pull-out until the AV brakes (perception places a car
+                                  #    pulling out from standstill in the AV's lane about 2 s later)
+      brake_decel_mps2: 6.0       # m/s²: braking the AV then applies (<= idm.max_decel)
+      min_gap_m: 2.0              # m: gap left once the AV stopped closing
+      time_constant_s: 1.0        # s: approach to the speed limit

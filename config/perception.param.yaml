@@ -20,6 +20,8 @@ perception:
       road_heading_rad: 0.0
     ego_length_m: 5.0
     neighbour_width_m: 1.8
+    far_lane_lateral_mps: 0.2
+    far_lane_closing_mps: 3.0
     radars:
       front:
         frame_id: "radar_front"
@@ -28,13 +30,15 @@ perception:
           y_m: 0.0
           yaw_rad: 0.0
         max_range_m: 150.0
+        half_fov_rad: 0.5235987755982988
       rear:
         frame_id: "radar_rear"
         mount:
           x_m: -2.5
-          y_m: 0.0
+          y_m: 1.0
           yaw_rad: 3.141592653589793
         max_range_m: 100.0
+        half_fov_rad: 0.5235987755982988
       left:
         frame_id: "radar_left"
         mount:
@@ -42,6 +46,7 @@ perception:
           y_m: 1.0
           yaw_rad: 1.5707963267948966
         max_range_m: 40.0
+        half_fov_rad: 1.3089969389957472
       right:
         frame_id: "radar_right"
         mount:
@@ -49,6 +54,7 @@ perception:
           y_m: -1.0
           yaw_rad: -1.5707963267948966
         max_range_m: 40.0
+        half_fov_rad: 1.3089969389957472
     ego_sensors:
       camera_left_frame_id: "camera_left"
       camera_right_frame_id: "camera_right"

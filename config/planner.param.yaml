@@ -39,6 +39,9 @@ planner:
                                 #    arcs at the steering bound moving the AV's centre by
                                 #    (lane width + AV width)/2 = 2.85 m takes 2·sqrt(R·y − y²/4) =
                                 #    10.9 m, R = l_r / sin(atan(l_r·tan(0.25)/(l_f + l_r))) = 11.05 m
+        hidden_lag_speed_mps: 33.0  # m/s: a vehicle hidden upstream in the target lane (beyond
+                                #    perception's lag_view_m) drives at the lead's speed, or at
+                                #    this (120 km/h) when no lead is seen [choice]
     lane_change:
       strategy: risk            # risk | ttc (4.2.2)
       origin_lane: 1            # lane the AV starts in

@@ -52,7 +52,7 @@ sensors:
         frame_id: "radar_rear"
         mount:
           x_m: -2.5
-          y_m: 0.0
+          y_m: 1.0
           yaw_rad: 3.141592653589793
         max_range_m: 100.0
         half_fov_rad: 0.5235987755982988

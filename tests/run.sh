@@ -27,11 +27,10 @@ cargo test --workspace --quiet 2>&1 | tee "$target_dir/cargo-test.log"
 grep -q '^test result: ' "$target_dir/cargo-test.log" || { echo "cargo test ran no test" >&2; exit 1; }
 
 step "soak subset: 500 randomised seeds, risk strategy (riskmerge soak, in-process, sensors)"
-# A measurement, not a gate on collisions yet: the risk strategy still has known AV
-# collisions with human drivers merging into it (docs/experiments/soak/README.md). It fails
-# on any error of the soak itself; --fail-on-collision makes it a gate once they are fixed.
+# A gate: any AV collision of the risk strategy fails the run (--fail-on-collision), as
+# does any error of the soak itself (docs/experiments/soak/README.md has the 10,000 seeds).
 soak_dir=$(mktemp -d)
-"$target_dir/debug/riskmerge" soak --seeds 500 --strategy risk --out "$soak_dir"
+"$target_dir/debug/riskmerge" soak --seeds 500 --strategy risk --fail-on-collision --out "$soak_dir"
 rm -rf "$soak_dir"
 
 step "pytest tests/python"

@@ -70,6 +70,7 @@ fn check_surroundings(s: &Surroundings) {
         ("cross_track_error_m", s.cross_track_error_m),
         ("heading_error_rad", s.heading_error_rad),
         ("remaining_distance_m", s.remaining_distance_m),
+        ("lag_view_m", s.lag_view_m),
     ] {
         assert_finite(field, x);
     }
@@ -79,6 +80,9 @@ fn check_surroundings(s: &Surroundings) {
         ("front", &s.front),
         ("following", &s.following),
         ("lag2", &s.lag2),
+        ("far_lead", &s.far_lead),
+        ("far_lag", &s.far_lag),
+        ("merging", &s.merging),
     ] {
         check_vehicle(name, v);
     }

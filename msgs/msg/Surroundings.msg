@@ -39,3 +39,21 @@ PerceivedVehicle lag2
 # (always empty for ground-truth surroundings). The planner starts no maneuver while it is
 # not empty; lane keeping and IDM go on with what is left.
 string[] stale_sensors
+
+# The lane beyond the target lane (on its far side from the AV; lane 2 during a merge into
+# lane 1), downstream and upstream of the AV: vehicles there may move into the target lane
+# while the AV does. Absent when the map has no such lane or nothing is seen there.
+PerceivedVehicle far_lead
+PerceivedVehicle far_lag
+
+# A lane beside the AV's that ends ahead (the merging lane beside lane 1): the nearest
+# vehicle in it ahead of the AV, before the lane's end. It has to leave its lane and may cut
+# in front of the AV. Absent otherwise.
+PerceivedVehicle merging
+
+# How far upstream of the AV's rear bumper perception sees the target lane [m]: up to where
+# the lane centre first leaves every radar's field of view and range or is hidden behind a
+# tracked vehicle (a lag vehicle hides what is behind it). Meaningful only when
+# lag_view_limited is true; false means unlimited (ground truth).
+bool lag_view_limited
+float64 lag_view_m

@@ -33,7 +33,7 @@ rosbag2_bagfile_information:
         type: "riskmerge_msgs/msg/Surroundings"
         serialization_format: cdr
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_fdc05f80fd503b3dc1f16b11eb4d2c9cc8d3d1382f9bd5480c0c71edd35c2261"
+        type_description_hash: "RIHS01_97509356769b3a66ba1423cc4728942ef3a610716f57b2fec086e51dd7a30fcc"
       message_count: 520
     - topic_metadata:
         name: "/planner/events"

@@ -1,6 +1,7 @@
 //! Traces the last seconds of one soak run as CSV (diagnosis of a soak collision):
 //! `cargo run --release -p riskmerge_experiment --example soak_trace -- 487 risk 6`
-//! (seed, strategy, seconds kept before the end). The run is the soak's: condition
+//! (seed, strategy, seconds kept before the end; a fourth argument, a simulator vehicle id,
+//! appends that vehicle's true offset, y, heading, speed and target lane to every row). The run is the soak's: condition
 //! `seed mod 3`, the seed's demand factor, yielding share and noise scale
 //! (`riskmerge_experiment::soak::draw`), simulated sensors + perception, the calibrated
 //! critical gaps for the gap strategies.
@@ -8,7 +9,7 @@
 //! The loop is the runner's (`run.rs`, until the simulator's terminal outcome). Each row:
 //! planner state, the AV's pose and command, then lead / lag / front as perceived
 //! (id, gap, speed) beside the ground truth (id, gap, speed), the posteriors and whether
-//! the planner was in fail-safe. At the end: the outcome and, for a collision, where the
+//! the planner was in fail-safe, and the planner's reason. At the end: the outcome and, for a collision, where the
 //! other vehicle was relative to the AV (dx > 0: ahead).
 
 use std::collections::VecDeque;
@@ -41,6 +42,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         _ => Strategy::Risk,
     };
     let keep_s: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(6.0);
+    // Optional: a simulator vehicle id whose true state is appended to every row.
+    let watch: Option<u32> = args.get(4).and_then(|s| s.parse().ok());
     let d = draw(seed);
     let spec = RunSpec {
         kind: ScenarioKind::Merge,
@@ -76,8 +79,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let (pl, pg) = r.as_ref().map_or((f64::NAN, f64::NAN), |r| {
             (r.lead.posterior, r.lag.posterior)
         });
+        let watched = watch
+            .and_then(|id| sim.vehicle(id))
+            .map_or(String::new(), |w| {
+                format!(
+                    ",{:.2},{:.2},{:.3},{:.2},{:?}",
+                    w.x - ego.x,
+                    w.y,
+                    w.heading,
+                    w.speed,
+                    w.target_lane
+                )
+            });
         rows.push_back(format!(
-            "{:.2},{},{:.2},{:.2},{:.3},{:.2},{:.2},{},{},{},{},{},{},{},{:.3},{:.3},{:.2},{}",
+            "{:.2},{},{:.2},{:.2},{:.3},{:.2},{:.2},{},{},{},{},{},{},{},{:.3},{:.3},{:.2},{},{}{}",
             now - sim.run_start_time(),
             p.state.state,
             ego.x,
@@ -96,6 +111,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             pg,
             cmd.drive.acceleration,
             p.output.fail_safe.is_some(),
+            p.output.reason.replace(',', ";"),
+            watched,
         ));
         if rows.len() > keep {
             rows.pop_front();
@@ -112,7 +129,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "t,state,x,y,psi,v,a,lane,lead_id,lead_gap,lead_v,true_lead_id,true_lead_gap,true_lead_v,\
          lag_id,lag_gap,lag_v,true_lag_id,true_lag_gap,true_lag_v,front_id,front_gap,front_v,\
-         true_front_id,true_front_gap,true_front_v,p_lead,p_lag,cmd_a,fail_safe"
+         true_front_id,true_front_gap,true_front_v,p_lead,p_lag,cmd_a,fail_safe,reason{}",
+        if watch.is_some() {
+            ",w_dx,w_y,w_psi,w_v,w_target"
+        } else {
+            ""
+        }
     );
     for r in &rows {
         println!("{r}");

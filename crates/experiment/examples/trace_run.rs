@@ -4,7 +4,8 @@
 //!
 //! The loop is the runner's (`run.rs`): sim → ground truth → risk stage → planner stage →
 //! controller stage → sim. Each row: planner state, the AV's pose and command, the lane end,
-//! lead/lag/front as perceived, the posteriors, and the lag vehicle's own acceleration. At
+//! lead/lag/front as perceived, the posteriors, the lag vehicle's own acceleration and the
+//! planner's reason. At
 //! the end it prints the outcome and, for a collision, where the other vehicle was relative
 //! to the AV (dx > 0: ahead).
 
@@ -72,7 +73,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             (r.lead.posterior, r.lag.posterior)
         });
         rows.push_back(format!(
-            "{:.2},{},{:.2},{:.2},{:.3},{:.2},{:.2},{:.3},{},{},{},{},{},{},{:.3},{:.3},{:.2}",
+            "{:.2},{},{:.2},{:.2},{:.3},{:.2},{:.2},{:.3},{},{},{},{},{},{},{:.3},{:.3},{:.2},{}",
             now - sim.run_start_time(),
             p.state.state,
             ego.x,
@@ -94,6 +95,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             pl,
             pg,
             cmd.drive.acceleration,
+            p.output.reason.replace(',', ";"),
         ));
         if rows.len() > keep {
             rows.pop_front();
@@ -109,7 +111,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!(
         "t,state,x,y,psi,v,a,steer,lane,lane_end_m,lead_id,lead_gap,lead_v,lead_a,\
          lag_id,lag_gap,lag_v,lag_a_perceived,lag_a_sim,front_id,front_gap,front_v,front_a,\
-         p_lead,p_lag,cmd_a"
+         p_lead,p_lag,cmd_a,reason"
     );
     for r in &rows {
         println!("{r}");

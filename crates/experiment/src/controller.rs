@@ -12,7 +12,10 @@
 //!   not left yet;
 //! - in a lane that ends (`remaining_distance_valid`) and while the target lane is the
 //!   current lane (merge States 1–2), IDM also follows the virtual standstill vehicle at
-//!   the lane end.
+//!   the lane end;
+//! - beside a merge lane, the defensive speed limit for the vehicle ahead in it
+//!   (`Surroundings.merging`, `riskmerge_control::cut_in`, **\[choice\]**): the smallest
+//!   acceleration wins.
 //!
 //! Lateral (METHOD §6): the MPC with `y = lane·w + cross_track_error`, `y_ref = target·w`
 //! (w = lane width), `ψ = heading_error`; an unknown lane keeps the current lane centre.
@@ -20,7 +23,9 @@
 //! The command carries the signed acceleration (m/s²) in `drive.acceleration`, the
 //! steering angle in `drive.steering_angle` and the speed one step ahead in `drive.speed`.
 
-use riskmerge_control::{ControllerConfig, IdmController, IdmInput, LateralMpc, Leader, MpcInput};
+use riskmerge_control::{
+    ControllerConfig, CutInConfig, IdmController, IdmInput, LateralMpc, Leader, MpcInput,
+};
 use riskmerge_msgs::ackermann_msgs::msg::{AckermannDrive, AckermannDriveStamped};
 use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, PlannerState, Surroundings};
@@ -33,6 +38,7 @@ use crate::error::ExperimentError;
 pub struct ControllerStage {
     idm: IdmController,
     mpc: LateralMpc,
+    cut_in: CutInConfig,
     lane_width_m: f64,
     dt: f64,
 }
@@ -47,9 +53,11 @@ fn leader(p: &PerceivedVehicle) -> Option<Leader> {
 impl ControllerStage {
     /// A controller for roads of lane width `lane_width_m`.
     pub fn new(cfg: &ControllerConfig, lane_width_m: f64) -> Result<Self, ExperimentError> {
+        cfg.cut_in.validate(cfg.idm.max_decel)?;
         Ok(ControllerStage {
             idm: IdmController::new(cfg.idm)?,
             mpc: LateralMpc::new(cfg.mpc, cfg.vehicle)?,
+            cut_in: cfg.cut_in,
             lane_width_m,
             dt: cfg.mpc.dt,
         })
@@ -74,7 +82,12 @@ impl ControllerStage {
             };
             a = a.min(self.idm.step(&own).accel);
         }
-        a
+        if let Some(c) = leader(&s.merging).and_then(|m| self.cut_in.accel(s.ego_speed_mps, &m)) {
+            a = a.min(c);
+        }
+        // Within the IDM's output limits whatever the defensive limit asks.
+        let lim = self.idm.config();
+        a.clamp(-lim.max_decel, lim.a_max)
     }
 
     /// One control step at `now`.

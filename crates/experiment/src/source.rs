@@ -15,6 +15,12 @@
 //!   `lag` in the target lane;
 //! - gaps bumper to bumper: ahead `other.rear − av.front`, behind `av.rear − other.front`
 //!   (so `lag2.gap_m = D_2,1 + L_1 + D_AV,1`);
+//! - `far_lead`/`far_lag`: nearest ahead/behind in the lane beyond the target lane (on its
+//!   far side from the AV), while the AV is not in the target lane and that lane exists,
+//!   when that vehicle is changing lanes into the target lane (it signals);
+//! - `merging`: with the AV in lane 1 beside a merge lane that has not ended, the nearest
+//!   vehicle ahead in the merge lane (0) whose centre is before the lane's end;
+//! - `lag_view_limited` is false: ground truth sees the whole lane;
 //! - `track_id` = simulator vehicle id; `relative_position` = centre offset rotated into
 //!   the AV frame; accelerations are those applied over the last step.
 
@@ -80,6 +86,26 @@ fn lag2(
     })
 }
 
+/// `n` if it is changing lanes into `target`. Ground truth knows the turn signal, so the
+/// far-lane roles are exactly the vehicles moving over; perception, which cannot see a
+/// signal, also counts those closing fast on the AV (`far_lane_closing_mps`).
+fn signalling(sim: &dyn TrafficBackend, n: Option<Neighbor>, target: u8) -> Option<Neighbor> {
+    n.filter(|n| {
+        sim.vehicle(n.id)
+            .is_some_and(|v| v.target_lane == Some(target))
+    })
+}
+
+/// The lane beyond `target` on its far side from `lane`, if the road has it.
+fn beyond(road: &riskmerge_sim::road::Road, lane: u8, target: u8) -> Option<u8> {
+    let k = match lane.cmp(&target) {
+        std::cmp::Ordering::Less => target.checked_add(1)?,
+        std::cmp::Ordering::Greater => target.checked_sub(1)?,
+        std::cmp::Ordering::Equal => return None,
+    };
+    road.lane(k).is_some().then_some(k)
+}
+
 impl PerceptionSource for GroundTruth {
     fn surroundings(
         &mut self,
@@ -101,6 +127,14 @@ impl PerceptionSource for GroundTruth {
             Some(k) => (sim.leader(EGO_ID, k), sim.follower(EGO_ID, k)),
             None => (None, None),
         };
+        let far = lane.and_then(|k| beyond(road, k, target));
+        let merging = road
+            .merge_end_x()
+            .filter(|&e| lane == Some(1) && front_x <= e)
+            .and_then(|e| {
+                sim.leader(EGO_ID, 0)
+                    .filter(|n| sim.vehicle(n.id).is_some_and(|v| v.x <= e))
+            });
         Ok(Surroundings {
             header: Header {
                 stamp: stamp.clone(),
@@ -119,6 +153,19 @@ impl PerceptionSource for GroundTruth {
             following: perceived(&ego, following, sim),
             lag2: perceived(&ego, lag2(sim, &ego, lag, target), sim),
             stale_sensors: Vec::new(),
+            far_lead: perceived(
+                &ego,
+                far.and_then(|k| signalling(sim, sim.leader(EGO_ID, k), target)),
+                sim,
+            ),
+            far_lag: perceived(
+                &ego,
+                far.and_then(|k| signalling(sim, sim.follower(EGO_ID, k), target)),
+                sim,
+            ),
+            merging: perceived(&ego, merging, sim),
+            lag_view_limited: false,
+            lag_view_m: 0.0,
         })
     }
 }

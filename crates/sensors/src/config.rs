@@ -176,7 +176,11 @@ impl Default for RadarSet {
         let m = |x_m, y_m, yaw_rad| Mount { x_m, y_m, yaw_rad };
         RadarSet {
             front: RadarConfig::new("radar_front", m(hl, 0.0, 0.0), 150.0, 30.0),
-            rear: RadarConfig::new("radar_rear", m(-hl, 0.0, std::f64::consts::PI), 100.0, 30.0),
+            // At the rear-left corner **[choice]**: the AV merges and changes lanes to the
+            // left, and from the corner the radar looks past a vehicle right behind the AV
+            // into the lane on the left (from the centre that vehicle hides all of it beyond
+            // ~8 m; `riskmerge_perception::visibility`).
+            rear: RadarConfig::new("radar_rear", m(-hl, hw, std::f64::consts::PI), 100.0, 30.0),
             left: RadarConfig::new(
                 "radar_left",
                 m(0.0, hw, std::f64::consts::FRAC_PI_2),

@@ -118,10 +118,10 @@ fn rear_and_side_frames_by_hand() {
     let rear = by_frame(&msgs, "radar_rear");
     let t = &rear.tracks[0];
     assert_eq!(ids(rear), vec![1]);
-    // Rear radar at x = 97.5 looking backwards: the target is 17.5 m along its boresight
-    // and 3.7 m to its right.
+    // Rear radar at the rear-left corner (x = 97.5, y = 3.7 + 1) looking backwards: the
+    // target is 17.5 m along its boresight and 2.7 m to its right.
     assert!((t.position.x - 17.5).abs() < 1e-9, "{}", t.position.x);
-    assert!((t.position.y + 3.7).abs() < 1e-9, "{}", t.position.y);
+    assert!((t.position.y + 2.7).abs() < 1e-9, "{}", t.position.y);
     // Relative over-ground velocity +5 m/s along the road = −5 m/s along the boresight.
     assert!((t.velocity.x + 5.0).abs() < 1e-9 && t.velocity.y.abs() < 1e-9);
     assert!((t.size.x - 5.0).abs() < 1e-12 && (t.size.y - 2.0).abs() < 1e-12);

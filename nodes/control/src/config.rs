@@ -1,10 +1,12 @@
 //! Typed configuration of the controller node (`config/controller.param.yaml`,
-//! `controller: ros__parameters: {vehicle, idm, mpc}`), with METHOD §5/§6 defaults.
+//! `controller: ros__parameters: {vehicle, idm, mpc, cut_in}`), with METHOD §5/§6 defaults.
 
 use riskmerge_dynamics::bicycle::BicycleParams;
 use riskmerge_dynamics::idm::IdmParams;
 use riskmerge_params::{Checker, NodeConfig};
 use serde::{Deserialize, Serialize};
+
+use crate::cut_in::CutInConfig;
 use thiserror::Error;
 
 /// A configuration value outside its allowed range.
@@ -22,7 +24,7 @@ pub enum ConfigError {
     },
 }
 
-fn check(
+pub(crate) fn check(
     field: &'static str,
     value: f64,
     ok: bool,
@@ -156,6 +158,8 @@ pub struct ControllerConfig {
     pub idm: IdmConfig,
     /// Lateral controller.
     pub mpc: MpcConfig,
+    /// Defensive speed next to a merge lane ([`crate::cut_in`]).
+    pub cut_in: CutInConfig,
 }
 
 /// Checks every field of the vehicle geometry.
@@ -254,7 +258,8 @@ impl ControllerConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         validate_vehicle(&self.vehicle)?;
         self.idm.validate()?;
-        self.mpc.validate()
+        self.mpc.validate()?;
+        self.cut_in.validate(self.idm.max_decel)
     }
 }
 

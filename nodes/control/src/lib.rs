@@ -6,7 +6,8 @@
 //! - **Longitudinal**: the Intelligent Driver Model ([`idm`]) against the front vehicle and,
 //!   in a lane that ends (the merge lane), against a virtual standstill vehicle at the lane
 //!   end, so that an AV that never merges stops just before the end. The output is clamped to
-//!   `[−max_decel, a_max]` and is finite for every input.
+//!   `[−max_decel, a_max]` and is finite for every input. Beside a merge lane, a defensive
+//!   speed limit ([`cut_in`], **[choice]**) for a vehicle ahead there that may pull out.
 //! - **Lateral**: a model predictive controller ([`mpc`]) on the kinematic bicycle model,
 //!   horizon 50 × 0.02 s, cost Σ w1(y−y_ref)² + w2(Δψ)² + w3(Δδ)² (1/10/10), |δ| ≤ 0.25 rad.
 //!   Each control step linearises the model about the predicted trajectory and solves the QP
@@ -25,12 +26,14 @@
 
 pub mod config;
 pub mod controller;
+pub mod cut_in;
 pub mod idm;
 pub mod metrics;
 pub mod mpc;
 
 pub use config::{ConfigError, ControllerConfig, IdmConfig, MpcConfig, VehicleConfig};
 pub use controller::{ControlInput, ControlOutput, Controller};
+pub use cut_in::CutInConfig;
 pub use idm::{IdmController, IdmInput, IdmLimit, IdmOutput, IdmStatus};
 pub use mpc::{LateralMpc, MpcInput, MpcOutput, MpcStats, MpcStatus};
 pub use riskmerge_dynamics::idm::Leader;

@@ -46,6 +46,9 @@ pub struct RadarFrame {
     pub mount: Mount,
     /// Its maximum range (m); tracks beyond 1.5× this + 5 m are rejected as absurd.
     pub max_range_m: f64,
+    /// Half its horizontal field of view (rad), for what it can see
+    /// ([`crate::visibility`]).
+    pub half_fov_rad: f64,
 }
 
 /// The four radars.
@@ -181,6 +184,14 @@ pub struct PerceptionConfig {
     /// centre ± half of this reaches, so a vehicle straddling two lanes (changing lanes)
     /// is a neighbour in both **[choice]**. Radar tracks carry no reliable width.
     pub neighbour_width_m: f64,
+    /// A track in the lane beyond the target lane is `far_lead` / `far_lag` only while it
+    /// moves sideways towards the target lane faster than this (m/s, >= 0): it is starting
+    /// a lane change into it ([`crate::roles`], **[choice]**).
+    pub far_lane_lateral_mps: f64,
+    /// ... or while it closes on the AV faster than this (m/s, >= 0): behind the AV and
+    /// faster, or ahead and slower. Such a vehicle could still move over where the AV
+    /// merges, before its sideways motion shows (**[choice]**).
+    pub far_lane_closing_mps: f64,
     /// Radar mounts.
     pub radars: RadarFrames,
     /// The AV's own sensors.
@@ -202,12 +213,15 @@ impl Default for PerceptionConfig {
             frame_id: r.frame_id.clone(),
             mount: r.mount,
             max_range_m: r.max_range_m,
+            half_fov_rad: r.half_fov_rad,
         };
         PerceptionConfig {
             map: MapConfig::default(),
             origin: s.gps.origin,
             ego_length_m: 5.0,
             neighbour_width_m: 1.8,
+            far_lane_lateral_mps: 0.2,
+            far_lane_closing_mps: 3.0,
             radars: RadarFrames {
                 front: frame(&s.radars.front),
                 rear: frame(&s.radars.rear),
@@ -288,6 +302,16 @@ impl NodeConfig for PerceptionConfig {
             self.neighbour_width_m,
             Range::closed(0.0, 5.0),
         );
+        c.range(
+            "far_lane_lateral_mps",
+            self.far_lane_lateral_mps,
+            Range::closed(0.0, 10.0),
+        );
+        c.range(
+            "far_lane_closing_mps",
+            self.far_lane_closing_mps,
+            Range::closed(0.0, 100.0),
+        );
         c.group("radars", |c| {
             for (name, r) in ["front", "rear", "left", "right"]
                 .iter()
@@ -296,6 +320,11 @@ impl NodeConfig for PerceptionConfig {
                 c.group(name, |c| {
                     non_empty(c, "frame_id", &r.frame_id);
                     c.range("max_range_m", r.max_range_m, Range::closed(1.0, 1000.0));
+                    c.range(
+                        "half_fov_rad",
+                        r.half_fov_rad,
+                        Range::closed(0.0, std::f64::consts::PI),
+                    );
                     c.group("mount", |c| {
                         c.range("x_m", r.mount.x_m, Range::closed(-50.0, 50.0));
                         c.range("y_m", r.mount.y_m, Range::closed(-50.0, 50.0));

@@ -33,6 +33,7 @@ mod perception;
 pub mod rejections;
 pub mod roles;
 pub mod tracker;
+pub mod visibility;
 
 pub use config::PerceptionConfig;
 pub use error::ConfigError;

@@ -16,6 +16,7 @@ use crate::intake;
 use crate::rejections::{Reason, Rejections};
 use crate::roles::{self, EgoView, Roles};
 use crate::tracker::{Detection, Tracker};
+use crate::visibility;
 
 /// Frame id of the output.
 pub const OUTPUT_FRAME_ID: &str = "base_link";
@@ -418,6 +419,7 @@ impl Perception {
             out.remaining_distance_m = end - (x + self.cfg.ego_length_m / 2.0);
         }
         let view = EgoView {
+            x: e.x.filter(|x| x.is_finite()),
             y,
             lane,
             speed_along: out.ego_speed_mps * out.heading_error_rad.cos(),
@@ -429,24 +431,45 @@ impl Perception {
             .target_lane
             .filter(|&k| k >= map.lowest_lane && k <= map.highest_lane)
             .or_else(|| roles::default_target(map, lane));
+        let tracks = self.tracker.confirmed(now);
         let Roles {
             lead,
             lag,
             lag2,
             front,
             following,
+            far_lead,
+            far_lag,
+            merging,
         } = roles::assign(
             map,
-            &self.tracker.confirmed(now),
+            &tracks,
             &view,
             target,
             self.cfg.neighbour_width_m,
+            roles::FarLane {
+                lateral_mps: self.cfg.far_lane_lateral_mps,
+                closing_mps: self.cfg.far_lane_closing_mps,
+            },
         );
+        if let Some(k) = target {
+            out.lag_view_limited = true;
+            out.lag_view_m = visibility::upstream_view(
+                &self.cfg.radars.all(),
+                &tracks,
+                &view,
+                f64::from(k) * map.lane_width_m - y,
+                self.cfg.neighbour_width_m,
+            );
+        }
         out.lead = sane(lead);
         out.lag = sane(lag);
         out.lag2 = sane(lag2);
         out.front = sane(front);
         out.following = sane(following);
+        out.far_lead = sane(far_lead);
+        out.far_lag = sane(far_lag);
+        out.merging = sane(merging);
         out
     }
 }

@@ -10,6 +10,14 @@
 //! ahead, `following` behind. Gaps are bumper to bumper:
 //! ahead `s − L/2 − L_AV/2`, behind `−s − L/2 − L_AV/2` (so `lag2`'s gap reaches from its
 //! front to the AV's rear, as the planner expects); negative means overlap.
+//!
+//! Beyond METHOD.md **[choice]**: `far_lead` / `far_lag` are the same roles in the lane
+//! beyond the target lane (on its far side from the AV) among the tracks moving sideways
+//! towards the target lane faster than `far_lane_lateral_mps` (starting a lane change into
+//! it while the AV does) or closing on the AV faster than `far_lane_closing_mps` (they could
+//! still move over before it shows); `merging` is, with the AV in lane 1 beside the merge lane, the
+//! nearest track ahead whose footprint reaches the merge lane before the lane's end (it has
+//! to leave that lane, and may cut in).
 
 use riskmerge_msgs::geometry_msgs::msg::Point;
 use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
@@ -17,6 +25,15 @@ use riskmerge_sensors::frames::rotate;
 
 use crate::config::MapConfig;
 use crate::tracker::TrackEstimate;
+
+/// Which tracks in the lane beyond the target lane are `far_lead` / `far_lag`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FarLane {
+    /// Moving sideways towards the target lane faster than this (m/s)...
+    pub lateral_mps: f64,
+    /// ... or closing on the AV faster than this (m/s).
+    pub closing_mps: f64,
+}
 
 /// The named neighbours.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -31,11 +48,19 @@ pub struct Roles {
     pub front: PerceivedVehicle,
     /// Current lane, behind.
     pub following: PerceivedVehicle,
+    /// Lane beyond the target lane, ahead.
+    pub far_lead: PerceivedVehicle,
+    /// Lane beyond the target lane, behind.
+    pub far_lag: PerceivedVehicle,
+    /// The merge lane beside the AV's lane 1, ahead, before the lane's end.
+    pub merging: PerceivedVehicle,
 }
 
 /// The AV as the role assignment needs it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EgoView {
+    /// Road-frame x of the AV centre (m); `None` before the first GPS fix.
+    pub x: Option<f64>,
     /// Road-frame y of the AV centre (m).
     pub y: f64,
     /// Lane of the AV.
@@ -69,6 +94,16 @@ pub fn default_target(map: &MapConfig, lane: u8) -> Option<u8> {
     }
 }
 
+/// The lane beyond `target` on its far side from `lane`, if the map has it.
+pub fn beyond(map: &MapConfig, lane: u8, target: u8) -> Option<u8> {
+    let k = match lane.cmp(&target) {
+        std::cmp::Ordering::Less => target.checked_add(1)?,
+        std::cmp::Ordering::Greater => target.checked_sub(1)?,
+        std::cmp::Ordering::Equal => return None,
+    };
+    (k >= map.lowest_lane && k <= map.highest_lane).then_some(k)
+}
+
 /// Whether a vehicle centred at road-frame `y`, `half_width` to each side, reaches `lane`.
 pub fn occupies(map: &MapConfig, y: f64, half_width: f64, lane: u8) -> bool {
     let w = map.lane_width_m;
@@ -98,16 +133,18 @@ pub fn assign(
     ego: &EgoView,
     target: Option<u8>,
     neighbour_width_m: f64,
+    far: FarLane,
 ) -> Roles {
     let hw = neighbour_width_m / 2.0;
-    let ahead = |lane: u8| {
+    let ahead_where = |lane: u8, keep: &dyn Fn(&TrackEstimate) -> bool| {
         tracks
             .iter()
-            .filter(|t| occupies(map, ego.y + t.l, hw, lane) && t.s >= 0.0)
+            .filter(|t| occupies(map, ego.y + t.l, hw, lane) && t.s >= 0.0 && keep(t))
             .min_by(|a, b| a.s.total_cmp(&b.s).then(a.id.cmp(&b.id)))
             .map(|t| perceived(t, t.s - t.length / 2.0 - ego.length / 2.0, ego))
             .unwrap_or_default()
     };
+    let ahead = |lane: u8| ahead_where(lane, &|_| true);
     let mut out = Roles {
         front: ahead(ego.lane),
         ..Roles::default()
@@ -115,10 +152,10 @@ pub fn assign(
     if let Some(k) = target {
         out.lead = ahead(k);
     }
-    let behind = |lane: u8| {
+    let behind_where = |lane: u8, keep: &dyn Fn(&TrackEstimate) -> bool| {
         let mut v: Vec<&TrackEstimate> = tracks
             .iter()
-            .filter(|t| occupies(map, ego.y + t.l, hw, lane) && t.s < 0.0)
+            .filter(|t| occupies(map, ego.y + t.l, hw, lane) && t.s < 0.0 && keep(t))
             .collect();
         v.sort_by(|a, b| b.s.total_cmp(&a.s).then(a.id.cmp(&b.id)));
         v.into_iter()
@@ -126,11 +163,29 @@ pub fn assign(
             .map(|t| perceived(t, -t.s - t.length / 2.0 - ego.length / 2.0, ego))
             .collect::<Vec<_>>()
     };
+    let behind = |lane: u8| behind_where(lane, &|_| true);
     out.following = behind(ego.lane).into_iter().next().unwrap_or_default();
     if let Some(k) = target {
         let mut b = behind(k).into_iter();
         out.lag = b.next().unwrap_or_default();
         out.lag2 = b.next().unwrap_or_default();
+        if let Some(f) = beyond(map, ego.lane, k) {
+            // Sideways speed over the road towards the target lane (the AV's own lateral
+            // speed added back to the relative one).
+            let towards = if k < f { -1.0 } else { 1.0 };
+            let ego_lateral = ego.speed_along * ego.heading.tan();
+            let moving_in = |t: &TrackEstimate| towards * (t.vl + ego_lateral) > far.lateral_mps;
+            out.far_lead = ahead_where(f, &|t| moving_in(t) || -t.vs > far.closing_mps);
+            out.far_lag = behind_where(f, &|t| moving_in(t) || t.vs > far.closing_mps)
+                .into_iter()
+                .next()
+                .unwrap_or_default();
+        }
+    }
+    if let (Some(end), Some(x), 1, 0) = (map.merge_end_x_m, ego.x, ego.lane, map.lowest_lane)
+        && x + ego.length / 2.0 <= end
+    {
+        out.merging = ahead_where(0, &|t| x + t.s <= end);
     }
     out
 }
@@ -148,12 +203,20 @@ mod tests {
         }
     }
 
+    fn far(lateral_mps: f64) -> FarLane {
+        FarLane {
+            lateral_mps,
+            closing_mps: 3.0,
+        }
+    }
+
     fn track(id: u32, s: f64, l: f64) -> TrackEstimate {
         TrackEstimate {
             id,
             s,
             l,
             vs: 0.0,
+            vl: 0.0,
             a_s: 0.0,
             length: 4.8,
         }
@@ -175,6 +238,7 @@ mod tests {
     fn a_cut_in_is_the_front_vehicle_before_its_centre_crosses() {
         let m = map();
         let ego = EgoView {
+            x: Some(500.0),
             y: 3.7,
             lane: 1,
             speed_along: 25.0,
@@ -186,13 +250,100 @@ mod tests {
         // but its right side is over the marking into the AV's lane.
         let cut_in = track(7, 30.0, 2.6);
         let far_left = track(8, 20.0, 3.7);
-        let r = assign(&m, &[cut_in, far_left], &ego, Some(2), 1.8);
+        let r = assign(&m, &[cut_in, far_left], &ego, Some(2), 1.8, far(0.2));
         assert!(r.front.present && r.front.track_id == 7, "{r:?}");
         assert!((r.front.gap_m - (30.0 - 2.4 - 2.5)).abs() < 1e-12);
         // It is also a target-lane vehicle; the nearer one ahead there is the lead.
         assert_eq!(r.lead.track_id, 8);
         // With a zero width only the centre counts (the old rule).
-        let r0 = assign(&m, &[cut_in, far_left], &ego, Some(2), 0.0);
+        let r0 = assign(&m, &[cut_in, far_left], &ego, Some(2), 0.0, far(0.2));
         assert!(!r0.front.present);
+    }
+
+    #[test]
+    fn far_lane_and_merging_roles() {
+        let m = MapConfig {
+            merge_end_x_m: Some(725.0),
+            ..map()
+        };
+        // AV in the merge lane (y = 0) at x = 600, merging into lane 1.
+        let mut ego = EgoView {
+            x: Some(600.0),
+            y: 0.0,
+            lane: 0,
+            speed_along: 20.0,
+            accel: 0.0,
+            heading: 0.0,
+            length: 5.0,
+        };
+        // Lane 2 tracks moving right (towards lane 1) at 0.5 m/s, one going straight.
+        let moving = |id, s, l| TrackEstimate {
+            vl: -0.5,
+            ..track(id, s, l)
+        };
+        let lane2_behind = moving(1, -8.0, 7.4);
+        let lane2_ahead = moving(2, 12.0, 7.4);
+        let straight = track(7, 6.0, 7.4);
+        let lane3 = moving(3, 5.0, 11.1);
+        let all = [lane2_behind, lane2_ahead, lane3, straight];
+        let r = assign(&m, &all, &ego, Some(1), 1.8, far(0.2));
+        assert_eq!((r.far_lead.track_id, r.far_lag.track_id), (2, 1), "{r:?}");
+        assert!(r.far_lead.present && r.far_lag.present && !r.lead.present);
+        assert!((r.far_lag.gap_m - (8.0 - 2.4 - 2.5)).abs() < 1e-12);
+        // Not moving in fast enough: not a far-lane hazard.
+        let r = assign(&m, &all, &ego, Some(1), 1.8, far(0.6));
+        assert!(!r.far_lead.present && !r.far_lag.present, "{r:?}");
+        // The AV's own sideways speed counts: with the AV drifting left at 0.5 m/s (heading
+        // 0.025 rad at 20 m/s), the tracks' relative −0.5 m/s is none over the road.
+        let drifting = EgoView {
+            heading: (0.5f64 / 20.0).atan(),
+            ..ego
+        };
+        let r = assign(&m, &all, &drifting, Some(1), 1.8, far(0.2));
+        assert!(!r.far_lead.present && !r.far_lag.present, "{r:?}");
+        // Going straight but 4 m/s faster than the AV, behind it: it could still move over.
+        let fast = TrackEstimate {
+            vs: 4.0,
+            ..track(8, -6.0, 7.4)
+        };
+        let r = assign(&m, &[fast, straight], &ego, Some(1), 1.8, far(0.2));
+        assert!(r.far_lag.present && r.far_lag.track_id == 8 && !r.far_lead.present);
+        let slow_ahead = TrackEstimate {
+            vs: -4.0,
+            ..track(9, 9.0, 7.4)
+        };
+        let r = assign(&m, &[slow_ahead], &ego, Some(1), 1.8, far(0.2));
+        assert!(r.far_lead.present && r.far_lead.track_id == 9);
+        assert!(!r.merging.present, "the AV is in the merge lane itself");
+        // In the target lane there is no lane beyond to look at.
+        assert!(
+            !assign(&m, &[lane2_ahead], &ego, Some(0), 1.8, far(0.2))
+                .far_lead
+                .present
+        );
+        // AV in lane 1 at x = 600: merge-lane tracks ahead before the end (x ≤ 725) count.
+        ego.y = 3.7;
+        ego.lane = 1;
+        let stopped_at_end = track(4, 120.0, -3.7);
+        let past_end = track(5, 130.0, -3.7);
+        let behind = track(6, -10.0, -3.7);
+        let r = assign(
+            &m,
+            &[past_end, behind, stopped_at_end],
+            &ego,
+            Some(2),
+            1.8,
+            far(0.2),
+        );
+        assert!(r.merging.present && r.merging.track_id == 4, "{r:?}");
+        let r = assign(&m, &[past_end, behind], &ego, Some(2), 1.8, far(0.2));
+        assert!(!r.merging.present, "{r:?}");
+        // Unknown x: nothing is reported as merging.
+        ego.x = None;
+        assert!(
+            !assign(&m, &[stopped_at_end], &ego, Some(2), 1.8, far(0.2))
+                .merging
+                .present
+        );
     }
 }

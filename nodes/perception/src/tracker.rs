@@ -52,6 +52,8 @@ pub struct TrackEstimate {
     pub l: f64,
     /// Relative along-road velocity (m/s).
     pub vs: f64,
+    /// Relative lateral velocity (m/s, left positive).
+    pub vl: f64,
     /// Relative along-road acceleration (m/s²).
     pub a_s: f64,
     /// Length (m), averaged over the detections.
@@ -262,6 +264,7 @@ impl Tracker {
                     s: lon.x[0],
                     l: lat.x[0],
                     vs: lon.x[1],
+                    vl: lat.x[1],
                     a_s: lon.x[2],
                     length: tr.length,
                 }

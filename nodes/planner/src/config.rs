@@ -116,7 +116,9 @@ pub struct MergeConfig {
 /// [`crate::merge::feasibility`]). A merge the strategy calls safe starts only if the AV
 /// can stop closing on the lead, the lag vehicle can stop closing on the AV, both with at
 /// most `max_decel_mps2` and keeping `min_gap_m`, and at least `min_lane_left_m` of merge
-/// lane is left ahead of the AV's front bumper.
+/// lane is left ahead of the AV's front bumper. The same stopping checks apply to the
+/// vehicles in the lane beyond the target lane and to a vehicle that may be hidden upstream
+/// in the target lane, beyond what perception sees of it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FeasibilityConfig {
@@ -128,6 +130,9 @@ pub struct FeasibilityConfig {
     pub min_gap_m: f64,
     /// Merge lane that must be left ahead of the AV's front bumper (m, >= 0).
     pub min_lane_left_m: f64,
+    /// Speed of a vehicle that may be hidden upstream in the target lane, when no lead
+    /// shows the lane's traffic speed (m/s, >= 0).
+    pub hidden_lag_speed_mps: f64,
 }
 
 /// What makes the AV decide to change lanes (t0): a slower front vehicle close ahead.
@@ -320,6 +325,12 @@ impl PlannerConfig {
             "merge.feasibility.min_lane_left_m",
             f.min_lane_left_m,
             f.min_lane_left_m >= 0.0,
+            nonneg,
+        )?;
+        check(
+            "merge.feasibility.hidden_lag_speed_mps",
+            f.hidden_lag_speed_mps,
+            f.hidden_lag_speed_mps >= 0.0,
             nonneg,
         )?;
         check(

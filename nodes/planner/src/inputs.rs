@@ -73,6 +73,22 @@ pub struct Surroundings {
     /// Raw sensor streams perception reported stale (`Surroundings.stale_sensors`): while
     /// any is, the surroundings are not good enough to start a maneuver on.
     pub stale_sensors: u32,
+    /// What the merge's feasibility gate checks beyond METHOD.md's roles.
+    #[serde(default)]
+    pub hazards: Hazards,
+}
+
+/// Beyond METHOD.md's roles **[choice]**: what else may be in the target lane when the AV
+/// gets there (the merge's feasibility gate, [`crate::merge::feasibility`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Hazards {
+    /// Lane beyond the target lane, downstream: it may move into the target lane too.
+    pub far_lead: Option<Neighbour>,
+    /// Lane beyond the target lane, upstream.
+    pub far_lag: Option<Neighbour>,
+    /// How far upstream of the AV's rear bumper the target lane is seen (m); `None` when
+    /// perception reports no limit.
+    pub lag_view_m: Option<f64>,
 }
 
 /// One side of the merge posterior, computed by the risk crate (METHOD.md §4).
@@ -160,9 +176,16 @@ impl Validate for Surroundings {
             ("lag", self.lag),
             ("lag2", self.lag2),
             ("front", self.front),
+            ("far_lead", self.hazards.far_lead),
+            ("far_lag", self.hazards.far_lag),
         ]
         .iter()
         .find_map(|(who, n)| n.and_then(|n| n.invalid_reason_named(who)))
+        .or_else(|| {
+            self.hazards
+                .lag_view_m
+                .and_then(|v| finite("hazards.lag_view_m", v))
+        })
     }
 }
 

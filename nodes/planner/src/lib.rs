@@ -33,6 +33,8 @@ pub mod stage;
 pub mod timing;
 
 pub use config::{ConfigError, PlannerConfig};
-pub use inputs::{EgoState, MergeRisk, Neighbour, PlannerInputs, SideRisk, Stamped, Surroundings};
+pub use inputs::{
+    EgoState, Hazards, MergeRisk, Neighbour, PlannerInputs, SideRisk, Stamped, Surroundings,
+};
 pub use output::{EventKind, PlannerEvent, PlannerOutput, PlannerState};
 pub use planner::Planner;

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{ConfigError, CriticalGaps, PlannerConfig, Scenario};
 use crate::inputs::{
-    EgoState, MergeRisk, Neighbour, PlannerInputs, SideRisk, Stamped, Surroundings,
+    EgoState, Hazards, MergeRisk, Neighbour, PlannerInputs, SideRisk, Stamped, Surroundings,
 };
 use crate::lane_change::{GapChoice, GapDecision, GapTtc, StageOutcome};
 use crate::output::{DecisionRecord, LaneChangeDecision, PlannerOutput};
@@ -153,6 +153,11 @@ impl PlannerStage {
                     lag2: neighbour(&s.lag2, len),
                     front: neighbour(&s.front, len),
                     stale_sensors: u32::try_from(s.stale_sensors.len()).unwrap_or(u32::MAX),
+                    hazards: Hazards {
+                        far_lead: neighbour(&s.far_lead, len),
+                        far_lag: neighbour(&s.far_lag, len),
+                        lag_view_m: s.lag_view_limited.then_some(s.lag_view_m),
+                    },
                 },
             )
         });

@@ -59,6 +59,7 @@ fn inputs(rng: &mut ChaCha8Rng, now: f64, lanes: (u32, u32)) -> PlannerInputs {
         lag2: neighbour(rng),
         front: neighbour(rng),
         stale_sensors: u32::from(rng.random_bool(0.1)),
+        hazards: Default::default(),
     };
     let side = |rng: &mut ChaCha8Rng| SideRisk {
         seen: rng.random_bool(0.8),

@@ -44,6 +44,7 @@ fn around(lag_gap: f64) -> Surroundings {
         lag2: None,
         front: veh(30.0, 15.0),
         stale_sensors: 0,
+        hazards: Default::default(),
     }
 }
 
@@ -192,6 +193,7 @@ fn no_acceptable_gap_keeps_idm() {
         lag2: veh(2.0, 20.0), // D_2,1 = 0: gap to the AV −3 + 5 + 0
         front: veh(30.0, 15.0),
         stale_sensors: 0,
+        hazards: Default::default(),
     };
     let d = select_gap(
         &scene(blocked),
@@ -268,6 +270,7 @@ fn override_expires_with_the_plan_horizon() {
         lag2: None,
         front: veh(30.0, 25.0),
         stale_sensors: 0,
+        hazards: Default::default(),
     };
     let mut e = ego(1, 0.0);
     e.speed_mps = 10.0;

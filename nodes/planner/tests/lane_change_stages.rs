@@ -328,6 +328,7 @@ fn upstream_gap_is_chosen_when_downstream_is_too_risky_and_waits_for_position() 
             lag2: veh(32.0, 20.0, 0.0), // 30 m behind vehicle 1: 30 + 5 − 3
             front: veh(40.0, 20.0, 0.0),
             stale_sensors: 0,
+            hazards: Default::default(),
         },
     );
     let d = select_gap(

@@ -207,6 +207,7 @@ fn fail_safe_never_starts_on_stale_missing_or_invalid_input() {
                 0.0,
                 Surroundings {
                     stale_sensors: 1,
+                    hazards: Default::default(),
                     ..Surroundings::default()
                 },
             )),

@@ -192,6 +192,7 @@ fn scene(rng: &mut ChaCha8Rng, stage: Stage) -> Scene {
         lag2,
         front: neighbour(rng, v),
         stale_sensors: 0,
+        hazards: Default::default(),
     };
     Scene { ego, around }
 }

@@ -87,8 +87,14 @@ pub fn check_surroundings(s: &Surroundings) -> Result<(), String> {
         ("front", &s.front),
         ("following", &s.following),
         ("lag2", &s.lag2),
+        ("far_lead", &s.far_lead),
+        ("far_lag", &s.far_lag),
+        ("merging", &s.merging),
     ] {
         vehicle(who, v)?;
+    }
+    if s.lag_view_limited {
+        within("lag_view_m", s.lag_view_m, 0.0, MAX_DISTANCE_M)?;
     }
     if s.stale_sensors.len() > MAX_STALE_STREAMS {
         return Err(format!(
@@ -176,6 +182,27 @@ mod tests {
             (
                 Box::new(|s| s.stale_sensors = vec!["x".to_owned(); 1_000_000]),
                 "1000000 streams",
+            ),
+            (
+                Box::new(|s| {
+                    s.merging = s.lead.clone();
+                    s.merging.gap_m = f64::NAN;
+                }),
+                "merging.gap_m = NaN",
+            ),
+            (
+                Box::new(|s| {
+                    s.far_lag = s.lead.clone();
+                    s.far_lag.speed_mps = 500.0;
+                }),
+                "far_lag.speed_mps = 500",
+            ),
+            (
+                Box::new(|s| {
+                    s.lag_view_limited = true;
+                    s.lag_view_m = -1.0;
+                }),
+                "lag_view_m = -1",
             ),
         ];
         for (break_it, want) in cases {

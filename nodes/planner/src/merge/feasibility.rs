@@ -19,16 +19,25 @@
 //!   braked at `max_decel_mps2` now (`gap + v² / (2·b)`). The kinematic bicycle moves
 //!   sideways only while it rolls forwards, so a merge from behind a stopped car is not one.
 //!
+//! - **beyond the roles** (also **[choice]**): the lead check applies to `far_lead` and the
+//!   lag check to `far_lag`, the vehicles in the lane beyond the target lane, which may move
+//!   into the target lane while the AV does (neither sees the other's move coming); and when
+//!   no lag is seen but perception sees the target lane only `lag_view_m` upstream of the
+//!   AV (radar range, or a tracked vehicle hiding the lane), the lag check applies to a
+//!   vehicle hidden just beyond that, at the lead's speed or `hidden_lag_speed_mps` without
+//!   a lead.
+//!
 //! The shipped values are METHOD.md §8's own bounds (a_AV ≥ −4.6 m/s², D_min = 2 m) and
 //! the S-curve length at the MPC's steering bound (`config/planner.param.yaml`). A side
-//! with no vehicle seen passes. Inputs are assumed validated (finite) by the FSM.
+//! with no vehicle seen passes (the lag side only if perception reports no view limit, or
+//! sees far enough). Inputs are assumed validated (finite) by the FSM.
 
 use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
 use crate::config::FeasibilityConfig;
-use crate::inputs::{EgoState, Surroundings};
+use crate::inputs::{EgoState, Neighbour, Surroundings};
 
 /// Why a merge is not feasible now.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -56,6 +65,28 @@ pub enum Infeasible {
         /// Gap needed (m).
         need_m: f64,
     },
+    /// The AV could not stop closing on the vehicle ahead in the lane beyond the target lane.
+    FarLead {
+        /// Its gap (m).
+        gap_m: f64,
+        /// Gap needed (m).
+        need_m: f64,
+    },
+    /// The vehicle behind in the lane beyond the target lane could not stop closing on the AV.
+    FarLag {
+        /// Its gap (m).
+        gap_m: f64,
+        /// Gap needed (m).
+        need_m: f64,
+    },
+    /// No lag is seen, but perception sees too little of the target lane upstream to know
+    /// that a vehicle hidden there could stop.
+    HiddenLag {
+        /// How far upstream perception sees (m).
+        view_m: f64,
+        /// View needed (m).
+        need_m: f64,
+    },
 }
 
 impl fmt::Display for Infeasible {
@@ -79,6 +110,18 @@ impl fmt::Display for Infeasible {
                     "lag gap {gap_m:.1} m < {need_m:.1} m needed to stop closing"
                 )
             }
+            Infeasible::FarLead { gap_m, need_m } => write!(
+                f,
+                "gap to the lead beyond the target lane {gap_m:.1} m < {need_m:.1} m needed"
+            ),
+            Infeasible::FarLag { gap_m, need_m } => write!(
+                f,
+                "gap to the lag beyond the target lane {gap_m:.1} m < {need_m:.1} m needed"
+            ),
+            Infeasible::HiddenLag { view_m, need_m } => write!(
+                f,
+                "target lane seen only {view_m:.1} m upstream (< {need_m:.1} m needed)"
+            ),
         }
     }
 }
@@ -106,9 +149,15 @@ pub fn infeasibility(
             need_m: cfg.min_lane_left_m,
         });
     }
+    let lead_need = |lead: &Neighbour| {
+        cfg.min_gap_m + stopping_need(ego.speed_mps - lead.speed_mps, lead.accel_mps2, cfg)
+    };
+    let lag_need = |lag_speed: f64| {
+        cfg.min_gap_m + stopping_need(lag_speed - ego.speed_mps, ego.accel_mps2, cfg)
+    };
+    let h = &around.hazards;
     if let Some(lead) = &around.lead {
-        let need_m =
-            cfg.min_gap_m + stopping_need(ego.speed_mps - lead.speed_mps, lead.accel_mps2, cfg);
+        let need_m = lead_need(lead);
         if lead.gap_m < need_m {
             return Some(Infeasible::Lead {
                 gap_m: lead.gap_m,
@@ -117,11 +166,36 @@ pub fn infeasibility(
         }
     }
     if let Some(lag) = &around.lag {
-        let need_m =
-            cfg.min_gap_m + stopping_need(lag.speed_mps - ego.speed_mps, ego.accel_mps2, cfg);
+        let need_m = lag_need(lag.speed_mps);
         if lag.gap_m < need_m {
             return Some(Infeasible::Lag {
                 gap_m: lag.gap_m,
+                need_m,
+            });
+        }
+    } else if let Some(view_m) = h.lag_view_m {
+        let speed = around
+            .lead
+            .map_or(cfg.hidden_lag_speed_mps, |l| l.speed_mps.max(0.0));
+        let need_m = lag_need(speed);
+        if view_m < need_m {
+            return Some(Infeasible::HiddenLag { view_m, need_m });
+        }
+    }
+    if let Some(far) = &h.far_lead {
+        let need_m = lead_need(far);
+        if far.gap_m < need_m {
+            return Some(Infeasible::FarLead {
+                gap_m: far.gap_m,
+                need_m,
+            });
+        }
+    }
+    if let Some(far) = &h.far_lag {
+        let need_m = lag_need(far.speed_mps);
+        if far.gap_m < need_m {
+            return Some(Infeasible::FarLag {
+                gap_m: far.gap_m,
                 need_m,
             });
         }
@@ -146,13 +220,14 @@ fn stopping_need(closing: f64, leader_accel: f64, cfg: &FeasibilityConfig) -> f6
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::inputs::Neighbour;
+    use crate::inputs::Hazards;
 
     const CFG: FeasibilityConfig = FeasibilityConfig {
         enabled: true,
         max_decel_mps2: 4.0,
         min_gap_m: 2.0,
         min_lane_left_m: 11.0,
+        hidden_lag_speed_mps: 30.0,
     };
 
     fn ego(speed: f64, accel: f64, left: Option<f64>) -> EgoState {
@@ -229,6 +304,64 @@ mod tests {
         assert!(infeasibility(&b, &around(None, Some(n(8.0, 16.0, 0.0))), &CFG).is_none());
         // side by side (negative gap) is never feasible.
         assert!(infeasibility(&e, &around(None, Some(n(-1.0, 5.0, 0.0))), &CFG).is_some());
+    }
+
+    #[test]
+    fn far_lane_vehicles_are_checked_like_lead_and_lag() {
+        let e = ego(20.0, 0.0, Some(60.0));
+        let far = |far_lead, far_lag| Surroundings {
+            hazards: Hazards {
+                far_lead,
+                far_lag,
+                lag_view_m: None,
+            },
+            ..Surroundings::default()
+        };
+        // Beyond the target lane, 8 m/s slower ahead: needs 10 m, as a lead would.
+        assert!(infeasibility(&e, &far(Some(n(10.0, 12.0, 0.0)), None), &CFG).is_none());
+        let r = infeasibility(&e, &far(Some(n(9.9, 12.0, 0.0)), None), &CFG).unwrap();
+        assert!(
+            matches!(r, Infeasible::FarLead { need_m, .. } if need_m == 10.0),
+            "{r}"
+        );
+        // Beside the AV (overlapping) in the far lane: never.
+        let r = infeasibility(&e, &far(None, Some(n(-3.0, 20.0, 0.0))), &CFG).unwrap();
+        assert!(r.to_string().contains("beyond the target lane"), "{r}");
+        // 6 m/s faster behind: 36 / 8 + 2 = 6.5 m.
+        assert!(infeasibility(&e, &far(None, Some(n(6.5, 26.0, 0.0))), &CFG).is_none());
+        assert!(infeasibility(&e, &far(None, Some(n(6.4, 26.0, 0.0))), &CFG).is_some());
+    }
+
+    #[test]
+    fn a_hidden_lag_is_assumed_beyond_the_view() {
+        // AV stopped; lane seen 30 m upstream; the lead drives at 12 m/s: a hidden vehicle at
+        // 12 m/s needs 144 / 8 + 2 = 20 m.
+        let e = ego(0.0, 0.0, Some(60.0));
+        let view = |lag_view_m, lead, lag| Surroundings {
+            lead,
+            lag,
+            hazards: Hazards {
+                lag_view_m: Some(lag_view_m),
+                ..Hazards::default()
+            },
+            ..Surroundings::default()
+        };
+        let lead = Some(n(20.0, 12.0, 0.0));
+        assert!(infeasibility(&e, &view(20.0, lead, None), &CFG).is_none());
+        let r = infeasibility(&e, &view(19.9, lead, None), &CFG).unwrap();
+        assert_eq!(
+            r,
+            Infeasible::HiddenLag {
+                view_m: 19.9,
+                need_m: 20.0
+            }
+        );
+        // No lead: the configured speed, 30 m/s: 900 / 8 + 2 = 114.5 m.
+        assert!(infeasibility(&e, &view(114.5, None, None), &CFG).is_none());
+        assert!(infeasibility(&e, &view(114.4, None, None), &CFG).is_some());
+        // A seen lag bounds what matters: its own check applies, not the view's.
+        let lag = Some(n(10.0, 2.0, 0.0));
+        assert!(infeasibility(&e, &view(5.0, None, lag), &CFG).is_none());
     }
 
     #[test]
