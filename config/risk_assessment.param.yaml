@@ -1,4 +1,4 @@
-# Parameters of the risk_assessment node (crate riskmerge_risk, struct RiskConfig).
+# Parameters of the risk_assessment node (crate riskmerge_risk_assessment, struct RiskConfig).
 # These are the shipped defaults: the values of METHOD.md (Jin 2021). RiskConfig::default()
 # is parsed from this file, so defaults are written only here. SI units throughout.
 # A distribution is a group with a `family` key (weibull: shape, scale | gamma: shape, rate

@@ -1,6 +1,6 @@
-# sim_bridge scenario parameters (riskmerge_sim::ScenarioConfig). Units: SI (m, s, m/s,
+# sim_bridge scenario parameters (riskmerge_sim_bridge::ScenarioConfig). Units: SI (m, s, m/s,
 # m/s², rad); demands in veh/h. Generated from the Rust defaults, the one source:
-#   cargo run -p riskmerge_sim --example write_params > config/sim_bridge.param.yaml
+#   cargo run -p riskmerge_sim_bridge --example write_params > config/sim_bridge.param.yaml
 # (tests/params_file.rs checks this file equals them). Optional, absent here:
 # demand_veh_h_per_lane overrides the condition's demand (veh/h/lane).
 sim_bridge:

@@ -1,4 +1,4 @@
-# Shared parameters of the riskmerge node suite (crate riskmerge_nodes, struct SuiteParams;
+# Shared parameters of the riskmerge node suite (crate riskmerge_suite, struct SuiteParams;
 # values here equal SuiteParams::default()). Every suite node (sim_bridge, perception,
 # risk_assessment, planner, controller) reads the `suite.*` group and `use_sim_time`; the
 # launch scripts pass this file to each of them before the node's own file, then the -p

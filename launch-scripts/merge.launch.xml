@@ -7,7 +7,7 @@
 
   The nodes are cargo binaries, not a ROS package, so `<node pkg=... exec=...>` cannot find
   them: each is an `<executable cmd="...">` with its path under `bin_dir` (build them first with
-  `cargo build -p riskmerge_nodes`). sim_bridge prints the run summary and exits at the
+  `cargo build -p riskmerge_suite`). sim_bridge prints the run summary and exits at the
   end of the scenario; `on_exit="shutdown"` then stops every other process, as merge.sh does.
   With riskmerge_msgs built in the workspace, `ros2 topic echo /risk/merge` shows the posteriors.
 -->

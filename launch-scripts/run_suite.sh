@@ -88,16 +88,16 @@ case "$backend" in builtin|sumo) ;; *) echo "--backend must be builtin or sumo" 
 target="${CARGO_TARGET_DIR:-$root/target}"
 bin="${RISKMERGE_BIN_DIR:-$target/debug}"
 if [ "$build" = 1 ]; then
-  pkgs=(-p riskmerge_nodes)
+  pkgs=(-p riskmerge_suite)
   [ "$record" = 1 ] && [ -d "$root/nodes/recorder" ] && pkgs+=(-p riskmerge_recorder)
   (cd "$root" && cargo build --quiet --bins "${pkgs[@]}") || { echo "cargo build failed" >&2; exit 2; }
 fi
 nodes=(sim_bridge risk_assessment planner controller)
 [ "$perception" = sensors ] && nodes+=(perception)
 [ ${#faults[@]} -gt 0 ] && [ ! -x "$bin/fault_injector" ] && {
-  echo "missing binary $bin/fault_injector (cargo build -p riskmerge_nodes --bins)" >&2; exit 2; }
+  echo "missing binary $bin/fault_injector (cargo build -p riskmerge_suite --bins)" >&2; exit 2; }
 for n in "${nodes[@]}"; do
-  [ -x "$bin/$n" ] || { echo "missing binary $bin/$n (cargo build -p riskmerge_nodes --bins)" >&2; exit 2; }
+  [ -x "$bin/$n" ] || { echo "missing binary $bin/$n (cargo build -p riskmerge_suite --bins)" >&2; exit 2; }
 done
 if [ "$record" = 1 ] && [ ! -x "$bin/recorder" ]; then
   echo "note: $bin/recorder not built; running without recording" >&2; record=0

@@ -8,8 +8,8 @@ use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
 use riskmerge_msgs::samples::Sample;
 use riskmerge_msgs::to_cdr;
 use riskmerge_recorder::{BagWriter, ChannelSpec, WriterOptions};
-use riskmerge_risk::RiskConfig;
-use riskmerge_risk::stage::RiskStage;
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_risk_assessment::stage::RiskStage;
 
 fn scratch(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("riskmerge_cli_bag_{tag}_{}", std::process::id()));

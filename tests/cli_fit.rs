@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-use riskmerge_risk::RiskConfig;
+use riskmerge_risk_assessment::RiskConfig;
 use serde_json::Value;
 
 fn bin() -> Command {

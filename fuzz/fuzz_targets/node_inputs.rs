@@ -22,8 +22,8 @@ use riskmerge_msgs::{RosMessage, from_cdr};
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
 use riskmerge_planner::PlannerConfig;
 use riskmerge_planner::stage::{PlannerStage, StageConfig};
-use riskmerge_risk::RiskConfig;
-use riskmerge_risk::stage::RiskStage;
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_risk_assessment::stage::RiskStage;
 
 /// The records of `data`; a truncated last record is dropped.
 fn records(mut data: &[u8]) -> Vec<(u8, &[u8])> {

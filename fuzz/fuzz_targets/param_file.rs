@@ -13,7 +13,7 @@ use riskmerge_control::ControllerConfig;
 use riskmerge_params::{NodeConfig, ParamFile, ParamSet, from_params, to_param_yaml};
 use riskmerge_perception::PerceptionConfig;
 use riskmerge_planner::PlannerConfig;
-use riskmerge_risk::RiskConfig;
+use riskmerge_risk_assessment::RiskConfig;
 use riskmerge_sensors::SensorsConfig;
 
 fn check<C: NodeConfig>(defaults: Option<&str>, text: &str) {

@@ -1,5 +1,5 @@
 //! The CSV reader of `riskmerge risk prior|posterior` (`riskmerge_numcsv`) and the model
-//! evaluation of each row, with the CLI's own code (`riskmerge_risk::rows::RowModel`).
+//! evaluation of each row, with the CLI's own code (`riskmerge_risk_assessment::rows::RowModel`).
 //!
 //! Input: byte 0 picks the job (prior lead/lag, lc-t1, lc-t2, posterior lead/lag); the
 //! rest is the CSV file. Checked: reading never panics and every row either errors or
@@ -9,8 +9,8 @@
 
 use libfuzzer_sys::fuzz_target;
 use riskmerge_numcsv::{ByteRecord, NumericCsv};
-use riskmerge_risk::rows::RowModel;
-use riskmerge_risk::{RiskConfig, RiskModel};
+use riskmerge_risk_assessment::rows::RowModel;
+use riskmerge_risk_assessment::{RiskConfig, RiskModel};
 
 fn probability(what: &str, p: f64) {
     assert!((0.0..=1.0).contains(&p), "{what} = {p}");

@@ -25,9 +25,9 @@ use riskmerge_experiment::{
 };
 use riskmerge_params::{NodeConfig, load_node_config};
 use riskmerge_planner::PlannerConfig;
-use riskmerge_risk::RiskConfig;
-use riskmerge_sim::sumo::SumoConfig;
-use riskmerge_sim::{BackendKind, Condition, ScenarioKind};
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_sim_bridge::sumo::SumoConfig;
+use riskmerge_sim_bridge::{BackendKind, Condition, ScenarioKind};
 
 use super::UsageError;
 

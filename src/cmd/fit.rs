@@ -163,11 +163,11 @@ enum ConditionArg {
 }
 
 impl ConditionArg {
-    fn condition(self) -> riskmerge_sim::Condition {
+    fn condition(self) -> riskmerge_sim_bridge::Condition {
         match self {
-            ConditionArg::Uncongested => riskmerge_sim::Condition::Uncongested,
-            ConditionArg::NearCongested => riskmerge_sim::Condition::NearCongested,
-            ConditionArg::Congested => riskmerge_sim::Condition::Congested,
+            ConditionArg::Uncongested => riskmerge_sim_bridge::Condition::Uncongested,
+            ConditionArg::NearCongested => riskmerge_sim_bridge::Condition::NearCongested,
+            ConditionArg::Congested => riskmerge_sim_bridge::Condition::Congested,
         }
     }
 }
@@ -346,7 +346,7 @@ fn fit_gaps(a: GapsArgs) -> Result<()> {
     Ok(())
 }
 
-fn save_gaps(path: &Path, records: &[(riskmerge_sim::Condition, gaps::GapRecord)]) -> Result<()> {
+fn save_gaps(path: &Path, records: &[(riskmerge_sim_bridge::Condition, gaps::GapRecord)]) -> Result<()> {
     let mut text = String::from("side,gap,risk_status,condition\n");
     for (c, r) in records {
         text += &format!(

@@ -16,8 +16,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use clap::{Args, Subcommand, ValueEnum};
 use riskmerge_params::ParamOverride;
-use riskmerge_risk::rows::RowModel as Job;
-use riskmerge_risk::{RiskConfig, RiskModel, ttc};
+use riskmerge_risk_assessment::rows::RowModel as Job;
+use riskmerge_risk_assessment::{RiskConfig, RiskModel, ttc};
 
 use super::UsageError;
 

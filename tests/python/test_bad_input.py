@@ -11,7 +11,7 @@ It asserts that every process stays up, no command is non-finite, a command answ
 hostile message is the hold command (straight wheels, comfortable braking), no posterior is
 published for a hostile message while every good one gets its posterior, and the nodes'
 `/diagnostics` count the rejected and malformed samples. Needs `cargo build -p
-riskmerge_nodes --bins`.
+riskmerge_suite --bins`.
 """
 
 from __future__ import annotations
@@ -138,7 +138,7 @@ def test_hostile_surroundings_are_rejected_and_nothing_non_finite_comes_out(tmp_
     names = ["risk_assessment", "planner", "controller"]
     missing = [n for n in names if not (BIN / n).is_file()]
     if missing:
-        pytest.fail(f"missing {missing} in {BIN}: cargo build -p riskmerge_nodes --bins")
+        pytest.fail(f"missing {missing} in {BIN}: cargo build -p riskmerge_suite --bins")
     qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=500)),
               Policy.Durability.Volatile, Policy.History.KeepLast(2000), dds.XCDR1)
     dp = DomainParticipant(suite.DOMAIN_ID)

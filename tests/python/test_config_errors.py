@@ -3,7 +3,7 @@ out of range) the allowed range, and exit with code 2 (issue 7, "Bad input").
 
 Each binary gets one bad parameter file at a time, via `--ros-args --params-file`: an
 unknown key, a value out of range, a value of the wrong type; and one `-p name:=value` out of range. Needs
-`cargo build -p riskmerge_nodes -p riskmerge_recorder --bins` (RISKMERGE_BIN_DIR = that
+`cargo build -p riskmerge_suite -p riskmerge_recorder --bins` (RISKMERGE_BIN_DIR = that
 target/debug; default <repo>/target/debug). A missing binary fails the test.
 """
 
@@ -56,7 +56,7 @@ def param_file(tmp: Path, node: str, path: list[str], value: str) -> tuple[Path,
 def run(node: str, f: Path) -> subprocess.CompletedProcess[str]:
     exe = BIN_DIR / node
     if not exe.is_file():
-        pytest.fail(f"missing {exe}: cargo build -p riskmerge_nodes -p riskmerge_recorder --bins")
+        pytest.fail(f"missing {exe}: cargo build -p riskmerge_suite -p riskmerge_recorder --bins")
     return subprocess.run(
         [str(exe), "--ros-args", "--params-file", str(f)],
         capture_output=True,
@@ -108,7 +108,7 @@ def test_override_out_of_range_names_the_argument(node: str):
     key = ".".join(path)
     exe = BIN_DIR / node
     if not exe.is_file():
-        pytest.fail(f"missing {exe}: cargo build -p riskmerge_nodes -p riskmerge_recorder --bins")
+        pytest.fail(f"missing {exe}: cargo build -p riskmerge_suite -p riskmerge_recorder --bins")
     p = subprocess.run([str(exe), "--ros-args", "-p", f"{key}:={value}"], capture_output=True,
                        text=True, timeout=120, env=env())
     assert p.returncode == 2, f"exit {p.returncode}\n{p.stderr}"
@@ -124,7 +124,7 @@ def test_override_out_of_range_names_the_argument(node: str):
 def test_fault_injector_parameter_out_of_range(arg: str, key: str, allowed: str):
     exe = BIN_DIR / "fault_injector"
     if not exe.is_file():
-        pytest.fail(f"missing {exe}: cargo build -p riskmerge_nodes --bins")
+        pytest.fail(f"missing {exe}: cargo build -p riskmerge_suite --bins")
     required = ["-p", "input_topic:=/faults/x", "-p", "output_topic:=/x",
                 "-p", "type:=sensor_msgs/msg/NavSatFix", "-p", "mode:=drop"]
     p = subprocess.run([str(exe), "--ros-args", *required, "-p", arg], capture_output=True,

@@ -25,7 +25,7 @@ nodes' own code):
 
 The scenario: congested traffic, seed 3, 20 s warm-up: the AV enters the merging zone about
 3.6 s after it appears and waits about 3 s in State 2 for the lag vehicle to pass, so every
-fault falls into State 2. Needs `cargo build -p riskmerge_nodes -p riskmerge_recorder
+fault falls into State 2. Needs `cargo build -p riskmerge_suite -p riskmerge_recorder
 --bins` and the `riskmerge` binary in RISKMERGE_BIN_DIR.
 """
 
@@ -69,7 +69,7 @@ def binaries():
             "fault_injector", "riskmerge"]
     missing = [n for n in need if not (BIN_DIR / n).is_file()]
     if missing:
-        pytest.fail(f"missing {missing} in {BIN_DIR}: cargo build -p riskmerge_nodes "
+        pytest.fail(f"missing {missing} in {BIN_DIR}: cargo build -p riskmerge_suite "
                     "-p riskmerge_recorder --bins && cargo build")
 
 

@@ -10,7 +10,7 @@
   config/risk_assessment.param.yaml) and must equal the risk node's; `ddsls -a` lists every
   node's topics with the ROS 2 type names.
 
-Needs `cargo build -p riskmerge_nodes --bins` (RISKMERGE_BIN_DIR = its target/debug).
+Needs `cargo build -p riskmerge_suite --bins` (RISKMERGE_BIN_DIR = its target/debug).
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ def env() -> dict[str, str]:
 def binaries():
     missing = [n for n in NODES if not (BIN_DIR / n).is_file()]
     if missing:
-        pytest.fail(f"missing {missing} in {BIN_DIR}: cargo build -p riskmerge_nodes --bins")
+        pytest.fail(f"missing {missing} in {BIN_DIR}: cargo build -p riskmerge_suite --bins")
 
 
 def alive(pid: int) -> bool:

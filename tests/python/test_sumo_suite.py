@@ -11,7 +11,7 @@
 - the `sumo` child also dies when sim_bridge is stopped by SIGTERM (clean shutdown) or
   killed by SIGKILL (no destructor runs: PR_SET_PDEATHSIG).
 
-Needs `cargo build -p riskmerge_nodes -p riskmerge_recorder --bins` (RISKMERGE_BIN_DIR).
+Needs `cargo build -p riskmerge_suite -p riskmerge_recorder --bins` (RISKMERGE_BIN_DIR).
 """
 
 from __future__ import annotations
@@ -55,7 +55,7 @@ def binaries():
     missing = [n for n in need if not (BIN_DIR / n).is_file()]
     if missing:
         pytest.fail(f"missing {missing} in {BIN_DIR}: "
-                    "cargo build -p riskmerge_nodes -p riskmerge_recorder --bins")
+                    "cargo build -p riskmerge_suite -p riskmerge_recorder --bins")
 
 
 def alive(pid: int) -> bool:

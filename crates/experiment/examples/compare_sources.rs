@@ -3,8 +3,8 @@
 //! compare_sources -- merge 0`.
 
 use riskmerge_experiment::source::{GroundTruth, PerceptionSource, Sensors};
-use riskmerge_risk::stage::sec_to_stamp;
-use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
+use riskmerge_risk_assessment::stage::sec_to_stamp;
+use riskmerge_sim_bridge::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -3,7 +3,7 @@
 
 use riskmerge_experiment::calibration::calibrate;
 use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy, run_one};
-use riskmerge_sim::{Condition, ScenarioKind};
+use riskmerge_sim_bridge::{Condition, ScenarioKind};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use riskmerge_experiment::run::scenario_config;
 use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy, run_one};
-use riskmerge_sim::{Condition, ScenarioKind, Sim};
+use riskmerge_sim_bridge::{Condition, ScenarioKind, Sim};
 
 /// Figures of one run.
 struct Sample {

@@ -18,10 +18,10 @@ use std::time::Instant;
 
 use riskmerge_experiment::run::scenario_config;
 use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy, run_one};
-use riskmerge_sim::sumo::SumoSim;
-use riskmerge_sim::sumo::net::{net_file, route_file};
-use riskmerge_sim::sumo::process::find_tool;
-use riskmerge_sim::{BackendKind, Condition, EgoCommand, ScenarioKind};
+use riskmerge_sim_bridge::sumo::SumoSim;
+use riskmerge_sim_bridge::sumo::net::{net_file, route_file};
+use riskmerge_sim_bridge::sumo::process::find_tool;
+use riskmerge_sim_bridge::{BackendKind, Condition, EgoCommand, ScenarioKind};
 
 fn fail(msg: String) -> ! {
     eprintln!("sumo_rtf_bench: {msg}");

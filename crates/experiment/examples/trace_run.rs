@@ -16,8 +16,8 @@ use riskmerge_experiment::source::{GroundTruth, PerceptionSource};
 use riskmerge_experiment::trace::{Cycle, Stack};
 use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy};
 use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
-use riskmerge_risk::stage::sec_to_stamp;
-use riskmerge_sim::{Condition, EgoCommand, ScenarioKind, Sim, StepOutcome};
+use riskmerge_risk_assessment::stage::sec_to_stamp;
+use riskmerge_sim_bridge::{Condition, EgoCommand, ScenarioKind, Sim, StepOutcome};
 
 fn nb(p: &PerceivedVehicle) -> String {
     if p.present {

@@ -14,7 +14,7 @@
 //! upstream detector (veh/h/lane over lanes 1–3), reported beside the condition's demand.
 
 use riskmerge_planner::config::{CriticalGaps, GapPair};
-use riskmerge_sim::{
+use riskmerge_sim_bridge::{
     BackendKind, Condition, EgoCommand, ScenarioConfig, ScenarioKind, open_backend,
 };
 use serde::{Deserialize, Serialize};

@@ -9,7 +9,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use riskmerge_sim::BackendKind;
+use riskmerge_sim_bridge::BackendKind;
 use serde::Deserialize;
 
 use crate::calibration::Calibration;

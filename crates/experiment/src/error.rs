@@ -7,11 +7,11 @@ use std::path::PathBuf;
 pub enum ExperimentError {
     /// The simulator rejected its configuration.
     #[error("simulator configuration: {0}")]
-    Sim(#[from] riskmerge_sim::ConfigError),
+    Sim(#[from] riskmerge_sim_bridge::ConfigError),
     /// The traffic backend could not start or failed during a run (e.g. no `sumo`
     /// executable; the message says how to install it).
     #[error("traffic backend: {0}")]
-    Backend(riskmerge_sim::BackendError),
+    Backend(riskmerge_sim_bridge::BackendError),
     /// The planner rejected its configuration.
     #[error("planner configuration: {0}")]
     Planner(#[from] riskmerge_planner::ConfigError),
@@ -20,7 +20,7 @@ pub enum ExperimentError {
     Controller(#[from] riskmerge_control::ConfigError),
     /// The risk models could not be built.
     #[error("risk configuration: {0}")]
-    Risk(#[from] riskmerge_risk::RiskError),
+    Risk(#[from] riskmerge_risk_assessment::RiskError),
     /// The simulator has no AV (its configuration does not insert one).
     #[error("the simulation has no AV (ScenarioConfig.insert_ego is false)")]
     NoEgo,
@@ -66,8 +66,8 @@ pub enum ExperimentError {
 
 // By hand, not `#[from]`: the backend's message is already part of this one, so it is not
 // also a `source` (error chains would print it twice).
-impl From<riskmerge_sim::BackendError> for ExperimentError {
-    fn from(e: riskmerge_sim::BackendError) -> Self {
+impl From<riskmerge_sim_bridge::BackendError> for ExperimentError {
+    fn from(e: riskmerge_sim_bridge::BackendError) -> Self {
         ExperimentError::Backend(e)
     }
 }

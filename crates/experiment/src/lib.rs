@@ -6,12 +6,12 @@
 //! the published figures. The nodes' own per-cycle logic runs here, on the very messages
 //! the DDS node suite exchanges, in lockstep at the simulator's 0.02 s step:
 //!
-//! backend → [`source`] (`Surroundings`) → `riskmerge_risk::stage` (`MergeRisk`) →
+//! backend → [`source`] (`Surroundings`) → `riskmerge_risk_assessment::stage` (`MergeRisk`) →
 //! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → [`controller`]
 //! (`AckermannDriveStamped`) → backend.
 //!
 //! - [`spec`]: strategies, run specifications, [`ExperimentConfig`];
-//! - [`run`]: one run on a `riskmerge_sim::TrafficBackend` (built-in or SUMO);
+//! - [`run`]: one run on a `riskmerge_sim_bridge::TrafficBackend` (built-in or SUMO);
 //!   [`monitor`]: its measurements and result (shared with the `sim_bridge` node);
 //!   [`observe`]: what it measures; [`metrics`]: the §9 formulas;
 //! - [`calibration`]: critical gaps G50/G85 from the simulator's human merges;

@@ -1,16 +1,16 @@
 //! The evaluation metrics of METHOD.md §9 as pure functions on samples.
 //!
 //! - Gipps margin: `measured lead gap − S`, `S = v_AV·τ + v_AV²/(2·b_AV) − v_lead²/(2·b_lead)`
-//!   (τ = 0.9 s, b_AV = 4.6, b_lead = 4.2 m/s²; [`riskmerge_risk::Gipps`]).
+//!   (τ = 0.9 s, b_AV = 4.6, b_lead = 4.2 m/s²; [`riskmerge_risk_assessment::Gipps`]).
 //! - TET/TIT: `Σ_k Σ_n 1[0 ≤ TTC ≤ τ]·Δk` and `Σ_k Σ_n (1/TTC − 1/τ)·Δk` over the same
-//!   indicator ([`riskmerge_risk::SurrogateSafety`]; a TTC of exactly 0, an overlap, counts
+//!   indicator ([`riskmerge_risk_assessment::SurrogateSafety`]; a TTC of exactly 0, an overlap, counts
 //!   in TET and not in TIT, where 1/TTC is infinite — collisions are reported on their own).
 //! - Lag acceleration: mean and the share of samples below −4.2 m/s².
 //! - Target-lane speed change: `(mean after − mean before) / mean before · 100` (%).
 //! - Percentiles by linear interpolation between order statistics (Hyndman–Fan type 7,
 //!   numpy's default), for the critical gaps.
 
-use riskmerge_risk::{SurrogateSafety, ttc};
+use riskmerge_risk_assessment::{SurrogateSafety, ttc};
 
 /// Deceleration threshold of the lag-vehicle metric (m/s², as a negative acceleration).
 pub const HARD_BRAKE_MPS2: f64 = -4.2;
@@ -87,7 +87,7 @@ pub fn ecdf(samples: &[f64]) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use riskmerge_risk::Gipps;
+    use riskmerge_risk_assessment::Gipps;
 
     #[test]
     fn tet_tit_on_a_constructed_ttc_series() {

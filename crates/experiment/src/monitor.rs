@@ -6,7 +6,7 @@
 //! [`RunResult`]. [`summary_json`] is the one-line run summary `sim_bridge` prints.
 
 use riskmerge_msgs::riskmerge_msgs::msg::ManeuverEvent;
-use riskmerge_sim::{EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, TrafficBackend};
+use riskmerge_sim_bridge::{EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, TrafficBackend};
 
 use crate::metrics::{HARD_BRAKE_MPS2, change_pct, mean, min, share_below};
 use crate::observe::{Observer, ObserverConfig};

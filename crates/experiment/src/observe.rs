@@ -15,8 +15,8 @@
 //! `maneuver_end` **\[choice\]**.
 
 use riskmerge_msgs::riskmerge_msgs::msg::ManeuverEvent;
-use riskmerge_risk::{Gipps, SurrogateSafety};
-use riskmerge_sim::{EGO_ID, TrafficBackend};
+use riskmerge_risk_assessment::{Gipps, SurrogateSafety};
+use riskmerge_sim_bridge::{EGO_ID, TrafficBackend};
 
 use crate::metrics::follower_ttc;
 

@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::thread;
 
 use riskmerge_planner::config::CriticalGaps;
-use riskmerge_sim::{Condition, ScenarioKind};
+use riskmerge_sim_bridge::{Condition, ScenarioKind};
 
 use crate::calibration::{Calibration, calibrate};
 use crate::error::ExperimentError;

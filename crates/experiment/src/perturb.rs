@@ -4,7 +4,7 @@
 
 use riskmerge_sensors::SensorsConfig;
 use riskmerge_sensors::config::{CameraConfig, RadarConfig};
-use riskmerge_sim::ScenarioConfig;
+use riskmerge_sim_bridge::ScenarioConfig;
 use serde::{Deserialize, Serialize};
 
 /// How one run departs from the shipped settings.
@@ -59,7 +59,7 @@ impl Perturbation {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use riskmerge_sim::{Condition, ScenarioKind};
+    use riskmerge_sim_bridge::{Condition, ScenarioKind};
 
     #[test]
     fn scenario_demands_and_yielding_share_change() {

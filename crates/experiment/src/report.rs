@@ -82,7 +82,7 @@ pub fn render(summary: &Summary, calibrations: &[Calibration], ctx: &ReportConte
     merge_section(&mut s, summary, calibrations);
     if let Some(other) = &ctx.compare {
         let ours = Comparison::of(summary);
-        let ours_first = ours.backend == riskmerge_sim::BackendKind::Builtin;
+        let ours_first = ours.backend == riskmerge_sim_bridge::BackendKind::Builtin;
         if ours_first {
             render_comparison(&mut s, &ours, other);
         } else {

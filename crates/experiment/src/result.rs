@@ -14,7 +14,7 @@
 //! serde_json's shortest round-trip formatting, so the same runs give the same bytes.
 
 use riskmerge_planner::config::CriticalGaps;
-use riskmerge_sim::{BackendKind, Collision, Condition, ScenarioKind, StepOutcome};
+use riskmerge_sim_bridge::{BackendKind, Collision, Condition, ScenarioKind, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 use crate::calibration::Calibration;

@@ -8,8 +8,8 @@
 use riskmerge_planner::config::{LaneChangeStrategy, MergeStrategy, Scenario};
 use riskmerge_planner::stage::{PlannerStage, StageConfig};
 use riskmerge_planner::{PlannerConfig, config::CriticalGaps};
-use riskmerge_risk::stage::{RiskStage, sec_to_stamp};
-use riskmerge_sim::{
+use riskmerge_risk_assessment::stage::{RiskStage, sec_to_stamp};
+use riskmerge_sim_bridge::{
     EgoCommand, EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, open_backend,
 };
 

@@ -23,7 +23,7 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use riskmerge_planner::config::CriticalGaps;
-use riskmerge_sim::{Condition, ScenarioKind, StepOutcome};
+use riskmerge_sim_bridge::{Condition, ScenarioKind, StepOutcome};
 use serde::Serialize;
 
 use crate::calibration::{Calibration, calibrate};

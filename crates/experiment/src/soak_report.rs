@@ -10,7 +10,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use riskmerge_sim::Condition;
+use riskmerge_sim_bridge::Condition;
 use serde::Serialize;
 
 use crate::calibration::Calibration;

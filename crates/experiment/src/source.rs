@@ -28,7 +28,7 @@ use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::geometry_msgs::msg::Point;
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim::{EGO_ID, EgoState, Neighbor, TrafficBackend, VehicleSnapshot};
+use riskmerge_sim_bridge::{EGO_ID, EgoState, Neighbour, TrafficBackend, VehicleSnapshot};
 
 use crate::error::ExperimentError;
 
@@ -46,7 +46,7 @@ pub trait PerceptionSource {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct GroundTruth;
 
-fn perceived(ego: &EgoState, n: Option<Neighbor>, sim: &dyn TrafficBackend) -> PerceivedVehicle {
+fn perceived(ego: &EgoState, n: Option<Neighbour>, sim: &dyn TrafficBackend) -> PerceivedVehicle {
     let Some(n) = n else {
         return PerceivedVehicle::default();
     };
@@ -75,12 +75,12 @@ fn perceived(ego: &EgoState, n: Option<Neighbor>, sim: &dyn TrafficBackend) -> P
 fn lag2(
     sim: &dyn TrafficBackend,
     ego: &EgoState,
-    lag: Option<Neighbor>,
+    lag: Option<Neighbour>,
     lane: u8,
-) -> Option<Neighbor> {
+) -> Option<Neighbour> {
     let behind = sim.follower(lag?.id, lane)?;
     let v: VehicleSnapshot = sim.vehicle(behind.id)?;
-    Some(Neighbor {
+    Some(Neighbour {
         gap: (ego.x - ego.length / 2.0) - v.front(),
         ..behind
     })
@@ -89,7 +89,7 @@ fn lag2(
 /// `n` if it is changing lanes into `target`. Ground truth knows the turn signal, so the
 /// far-lane roles are exactly the vehicles moving over; perception, which cannot see a
 /// signal, also counts those closing fast on the AV (`far_lane_closing_mps`).
-fn signalling(sim: &dyn TrafficBackend, n: Option<Neighbor>, target: u8) -> Option<Neighbor> {
+fn signalling(sim: &dyn TrafficBackend, n: Option<Neighbour>, target: u8) -> Option<Neighbour> {
     n.filter(|n| {
         sim.vehicle(n.id)
             .is_some_and(|v| v.target_lane == Some(target))
@@ -97,7 +97,7 @@ fn signalling(sim: &dyn TrafficBackend, n: Option<Neighbor>, target: u8) -> Opti
 }
 
 /// The lane beyond `target` on its far side from `lane`, if the road has it.
-fn beyond(road: &riskmerge_sim::road::Road, lane: u8, target: u8) -> Option<u8> {
+fn beyond(road: &riskmerge_sim_bridge::road::Road, lane: u8, target: u8) -> Option<u8> {
     let k = match lane.cmp(&target) {
         std::cmp::Ordering::Less => target.checked_add(1)?,
         std::cmp::Ordering::Greater => target.checked_sub(1)?,
@@ -220,7 +220,7 @@ impl PerceptionSource for Sensors {
         sim: &dyn TrafficBackend,
         stamp: &Time,
     ) -> Result<Surroundings, ExperimentError> {
-        let t = riskmerge_risk::stage::stamp_to_sec(stamp);
+        let t = riskmerge_risk_assessment::stage::stamp_to_sec(stamp);
         let frame = self.suite.step(&sim.vehicles(), sim.road(), t);
         let inputs =
             riskmerge_perception::PerceptionInputs::from_sensors(frame, Some(self.target_lane));

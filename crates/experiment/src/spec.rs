@@ -2,9 +2,9 @@
 
 use riskmerge_control::ControllerConfig;
 use riskmerge_planner::PlannerConfig;
-use riskmerge_risk::RiskConfig;
-use riskmerge_sim::sumo::SumoConfig;
-use riskmerge_sim::{BackendKind, Condition, ScenarioKind};
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_sim_bridge::sumo::SumoConfig;
+use riskmerge_sim_bridge::{BackendKind, Condition, ScenarioKind};
 use serde::{Deserialize, Serialize};
 
 /// A decision strategy of either scenario (4.1.2, 4.2.2).

@@ -1,7 +1,7 @@
 //! Words for run traces (the `trace_run` and `soak_trace` examples): where the other vehicle
 //! of a collision was, relative to the AV.
 
-use riskmerge_sim::{Collision, EGO_ID, Sim};
+use riskmerge_sim_bridge::{Collision, EGO_ID, Sim};
 
 /// `# hit vehicle …` for collision `c` of `sim`: the other vehicle's id, lane and target
 /// lane, its offset from the AV (dx > 0: ahead; dy > 0: to the left), speed and
@@ -30,7 +30,7 @@ pub fn collision_line(sim: &Sim, c: &Collision) -> Option<String> {
 /// The AV stack of one run, for tracing: risk, planner and controller stages set up as
 /// [`crate::run::run_one`] sets them up, stepped one cycle at a time.
 pub struct Stack {
-    risk: riskmerge_risk::stage::RiskStage,
+    risk: riskmerge_risk_assessment::stage::RiskStage,
     planner: riskmerge_planner::stage::PlannerStage,
     controller: crate::controller::ControllerStage,
 }
@@ -69,7 +69,7 @@ impl Stack {
             planner.set_critical_gaps(g);
         }
         Ok(Stack {
-            risk: riskmerge_risk::stage::RiskStage::new(cfg.risk.clone())?,
+            risk: riskmerge_risk_assessment::stage::RiskStage::new(cfg.risk.clone())?,
             planner,
             controller: crate::controller::ControllerStage::new(
                 &cfg.controller,

@@ -2,7 +2,7 @@
 
 use riskmerge_experiment::output::write_summary;
 use riskmerge_experiment::{ExperimentConfig, RunSpec, Strategy, run_experiment, specs};
-use riskmerge_sim::{Condition, ScenarioKind};
+use riskmerge_sim_bridge::{Condition, ScenarioKind};
 
 fn short() -> ExperimentConfig {
     ExperimentConfig {

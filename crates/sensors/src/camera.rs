@@ -19,8 +19,8 @@
 use rand_chacha::ChaCha8Rng;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim::VehicleSnapshot;
-use riskmerge_sim::road::Road;
+use riskmerge_sim_bridge::VehicleSnapshot;
+use riskmerge_sim_bridge::road::Road;
 
 use crate::config::CameraConfig;
 use crate::markings::markings_at;

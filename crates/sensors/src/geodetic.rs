@@ -1,6 +1,6 @@
 //! WGS84 geodetic coordinates and the local road frame.
 //!
-//! The road frame (x along the road, y to the left, z up; see `riskmerge_sim::road`) is a
+//! The road frame (x along the road, y to the left, z up; see `riskmerge_sim_bridge::road`) is a
 //! plane tangent to the WGS84 ellipsoid at the configured origin: road (x, y, z) is rotated
 //! by `road_heading_rad` into local East-North-Up, and ENU is converted **exactly** (no
 //! flat-earth approximation) through Earth-centred Earth-fixed (ECEF) coordinates:

@@ -10,7 +10,7 @@
 use rand_chacha::ChaCha8Rng;
 use riskmerge_msgs::sensor_msgs::msg::{NavSatFix, NavSatStatus};
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim::VehicleSnapshot;
+use riskmerge_sim_bridge::VehicleSnapshot;
 
 use crate::config::GpsConfig;
 use crate::geodetic::LocalFrame;

@@ -4,7 +4,7 @@
 //! The problem: perception must work from what an AV's sensors would report — noisy, at
 //! their own rates, sometimes missing, limited in range and field of view — never from the
 //! simulator's ground truth. This crate turns one ground-truth snapshot
-//! (`riskmerge_sim::VehicleSnapshot`s and the [`Road`](riskmerge_sim::Road)) at simulation
+//! (`riskmerge_sim_bridge::VehicleSnapshot`s and the [`Road`](riskmerge_sim_bridge::Road)) at simulation
 //! time `t` into the ROS messages the sensors publish at that instant:
 //!
 //! - [`camera`]: `riskmerge_msgs/LaneMarking` left and right (markings rule in [`markings`]);

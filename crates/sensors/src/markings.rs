@@ -7,7 +7,7 @@
 //! the ramp, downstream of its end), lane 1's right marking is the road edge.
 
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
-use riskmerge_sim::road::{LEFTMOST_LANE, Road};
+use riskmerge_sim_bridge::road::{LEFTMOST_LANE, Road};
 
 /// One marking line `y = y_m` (road frame) and its `LaneMarking` type constant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,7 +50,7 @@ pub fn markings_at(road: &Road, x: f64) -> Vec<Marking> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use riskmerge_sim::{Condition, ScenarioConfig, ScenarioKind};
+    use riskmerge_sim_bridge::{Condition, ScenarioConfig, ScenarioKind};
 
     #[test]
     fn merge_road_markings() {

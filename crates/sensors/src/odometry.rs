@@ -5,7 +5,7 @@
 use rand_chacha::ChaCha8Rng;
 use riskmerge_msgs::geometry_msgs::msg::{Twist, TwistStamped, Vector3};
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim::VehicleSnapshot;
+use riskmerge_sim_bridge::VehicleSnapshot;
 
 use crate::config::OdometryConfig;
 use crate::noise::{chance, gauss};

@@ -27,7 +27,7 @@ use riskmerge_msgs::geometry_msgs::msg::{Point, Vector3};
 use riskmerge_msgs::radar_msgs::msg::{RadarTrack, RadarTracks};
 use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_msgs::unique_identifier_msgs::msg::UUID;
-use riskmerge_sim::VehicleSnapshot;
+use riskmerge_sim_bridge::VehicleSnapshot;
 
 use crate::config::RadarConfig;
 use crate::frames::rotate;

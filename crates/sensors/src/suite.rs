@@ -4,8 +4,8 @@ use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
-use riskmerge_sim::VehicleSnapshot;
-use riskmerge_sim::road::Road;
+use riskmerge_sim_bridge::VehicleSnapshot;
+use riskmerge_sim_bridge::road::Road;
 use serde::{Deserialize, Serialize};
 
 use crate::camera::Camera;

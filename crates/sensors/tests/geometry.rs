@@ -4,8 +4,8 @@
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
 use riskmerge_sensors::{SensorSuite, SensorsConfig};
-use riskmerge_sim::road::Road;
-use riskmerge_sim::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
+use riskmerge_sim_bridge::road::Road;
+use riskmerge_sim_bridge::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
 
 fn car(id: u32, x: f64, y: f64, speed: f64) -> VehicleSnapshot {
     VehicleSnapshot {

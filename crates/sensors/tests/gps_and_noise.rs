@@ -3,8 +3,8 @@
 
 use riskmerge_sensors::geodetic::{WGS84_A, WGS84_F};
 use riskmerge_sensors::{GeoOrigin, LocalFrame, SensorFrame, SensorSuite, SensorsConfig};
-use riskmerge_sim::road::Road;
-use riskmerge_sim::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
+use riskmerge_sim_bridge::road::Road;
+use riskmerge_sim_bridge::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
 
 /// Textbook geodetic → ECEF, restated here (not the crate's code).
 fn ecef(lat_deg: f64, lon_deg: f64, h: f64) -> [f64; 3] {

@@ -26,7 +26,7 @@ pub struct MapConfig {
 
 impl Default for MapConfig {
     fn default() -> Self {
-        // riskmerge_sim defaults: 3.7 m lanes, merge lane 600 + 125 m.
+        // riskmerge_sim_bridge defaults: 3.7 m lanes, merge lane 600 + 125 m.
         MapConfig {
             lane_width_m: 3.7,
             lowest_lane: 0,

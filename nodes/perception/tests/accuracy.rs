@@ -9,7 +9,7 @@
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
 use riskmerge_sensors::{SensorSuite, SensorsConfig};
-use riskmerge_sim::{
+use riskmerge_sim_bridge::{
     Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim, StepOutcome, VehicleSnapshot,
 };
 

@@ -4,7 +4,7 @@
 use riskmerge_params::load_node_config;
 use riskmerge_perception::PerceptionConfig;
 use riskmerge_sensors::SensorsConfig;
-use riskmerge_sim::ScenarioConfig;
+use riskmerge_sim_bridge::ScenarioConfig;
 
 const PATH: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),

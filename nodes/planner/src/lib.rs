@@ -28,7 +28,7 @@ pub mod merge;
 pub mod output;
 mod planner;
 pub mod poly;
-use riskmerge_risk as risk;
+use riskmerge_risk_assessment as risk;
 pub mod stage;
 pub mod timing;
 

@@ -10,7 +10,7 @@ use riskmerge_planner::{
     EgoState, EventKind, Neighbour, Planner, PlannerInputs, PlannerOutput, PlannerState, Stamped,
     Surroundings,
 };
-use riskmerge_risk::{LaneChangeT1, LaneChangeT2};
+use riskmerge_risk_assessment::{LaneChangeT1, LaneChangeT2};
 
 use LaneChangeState::{Done, GapSelection, Idle, Maneuvering};
 

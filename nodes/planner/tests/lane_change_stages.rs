@@ -8,7 +8,7 @@ use riskmerge_planner::lane_change::{
     GapChoice, GapRules, Kinematics, ProblemParams, Scene, StageOutcome, downstream_gap, gap_ttc,
     maneuver, select_gap, ttc_baseline, upstream_gap,
 };
-use riskmerge_risk::{LaneChangeT1, LaneChangeT2};
+use riskmerge_risk_assessment::{LaneChangeT1, LaneChangeT2};
 
 const VFF: f64 = 105.0 / 3.6;
 

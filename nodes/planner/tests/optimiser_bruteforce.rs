@@ -32,7 +32,7 @@ use riskmerge_planner::inputs::Neighbour;
 use riskmerge_planner::lane_change::{
     Kinematics, ProblemParams, Scene, StageOutcome, downstream_gap, maneuver, upstream_gap,
 };
-use riskmerge_risk::{LaneChangeT1, LaneChangeT2};
+use riskmerge_risk_assessment::{LaneChangeT1, LaneChangeT2};
 
 const N: usize = 10_000;
 const NT: usize = 120;

@@ -3,7 +3,7 @@
 
 use std::collections::HashMap;
 
-use riskmerge_risk::{
+use riskmerge_risk_assessment::{
     LaneChangeT1, LaneChangeT2, MergeLagInputs, MergeLeadInputs, RiskConfig, RiskModel,
 };
 

@@ -3,7 +3,7 @@
 //! benches that part).
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
-use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
+use riskmerge_sim_bridge::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
 
 fn one_second(c: &mut Criterion) {
     let mut group = c.benchmark_group("merge_1s");

@@ -1,10 +1,10 @@
 //! A minimal closed loop through the public API (not the project's controller): IDM on the
 //! AV's leader (plus the standstill obstacle at the merge lane's end), a fixed-gap merge rule
 //! and a proportional heading controller.
-//! `cargo run -p riskmerge_sim --example drive_ego [-- <condition> <seed>]`
+//! `cargo run -p riskmerge_sim_bridge --example drive_ego [-- <condition> <seed>]`
 
 use riskmerge_dynamics::idm::{IdmParams, Leader};
-use riskmerge_sim::{
+use riskmerge_sim_bridge::{
     Condition, EGO_ID, EgoCommand, ScenarioConfig, ScenarioKind, Sim, StepOutcome,
 };
 

@@ -1,11 +1,11 @@
 //! Realised flow per condition: traffic only (no AV), warm-up, then count at the detectors
 //! over a measurement window and compare with the demand.
 //!
-//! `cargo run -p riskmerge_sim --example flow_check [-- <measure_s> <seeds>]`
+//! `cargo run -p riskmerge_sim_bridge --example flow_check [-- <measure_s> <seeds>]`
 
 use std::time::Instant;
 
-use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim, StepOutcome};
+use riskmerge_sim_bridge::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim, StepOutcome};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

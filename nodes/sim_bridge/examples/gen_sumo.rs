@@ -1,12 +1,12 @@
 //! Generate the SUMO networks and routes of both scenarios from the default
 //! `ScenarioConfig` into `config/sumo/` (or the directory given):
-//! `cargo run -p riskmerge_sim --example gen_sumo [-- <dir>]`. Needs `netconvert`
+//! `cargo run -p riskmerge_sim_bridge --example gen_sumo [-- <dir>]`. Needs `netconvert`
 //! (`pip install eclipse-sumo`, or tests/python/setup-venv.sh).
 
 use std::path::PathBuf;
 
-use riskmerge_sim::sumo::net::generate_all;
-use riskmerge_sim::sumo::process::find_tool;
+use riskmerge_sim_bridge::sumo::net::generate_all;
+use riskmerge_sim_bridge::sumo::process::find_tool;
 
 fn main() {
     let dir = std::env::args().nth(1).map_or_else(

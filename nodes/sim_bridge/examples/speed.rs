@@ -1,10 +1,10 @@
-//! Simulation speed of traffic alone (no AV): `cargo run --release -p riskmerge_sim --example
+//! Simulation speed of traffic alone (no AV): `cargo run --release -p riskmerge_sim_bridge --example
 //! speed -- <condition> <seconds>`; prints wall time per simulated second. Run it under
 //! `/usr/bin/time` for CPU time on a loaded machine.
 
 use std::time::Instant;
 
-use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
+use riskmerge_sim_bridge::{Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -1,9 +1,9 @@
 //! Realised flow of SUMO's traffic on the generated networks, per condition:
-//! `cargo run -p riskmerge_sim --example sumo_flow [-- <measured seconds> <seed>]`
+//! `cargo run -p riskmerge_sim_bridge --example sumo_flow [-- <measured seconds> <seed>]`
 //! (traffic only, 60 s warm-up; detectors at 400 m and 1000 m; mean over lanes 1–3).
 
-use riskmerge_sim::sumo::{SumoConfig, SumoSim};
-use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind};
+use riskmerge_sim_bridge::sumo::{SumoConfig, SumoSim};
+use riskmerge_sim_bridge::{Condition, EgoCommand, ScenarioConfig, ScenarioKind};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

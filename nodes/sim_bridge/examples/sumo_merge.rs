@@ -1,11 +1,11 @@
 //! The AV merging over SUMO traffic with a simple driver (not the project's controller:
 //! IDM on its leaders + the standstill vehicle 8 m before the merge lane's end, a fixed-gap
 //! merge rule, a proportional heading law), per condition and seed, through the
-//! `TrafficBackend` interface: `cargo run -p riskmerge_sim --example sumo_merge [-- <seeds>]`.
+//! `TrafficBackend` interface: `cargo run -p riskmerge_sim_bridge --example sumo_merge [-- <seeds>]`.
 
 use riskmerge_dynamics::idm::{IdmParams, Leader};
-use riskmerge_sim::sumo::SumoConfig;
-use riskmerge_sim::{
+use riskmerge_sim_bridge::sumo::SumoConfig;
+use riskmerge_sim_bridge::{
     BackendKind, Condition, EGO_ID, EgoCommand, ScenarioConfig, ScenarioKind, StepOutcome,
     TrafficBackend, open_backend,
 };

@@ -1,5 +1,5 @@
 //! Real-time factor of the SUMO backend against SUMO alone on the same network and demand:
-//! `cargo run --release -p riskmerge_sim --example sumo_rtf [-- <condition> <seconds> <seed>]`.
+//! `cargo run --release -p riskmerge_sim_bridge --example sumo_rtf [-- <condition> <seconds> <seed>]`.
 //!
 //! (a) `sumo` runs the merge scenario's network and routes by itself for `seconds`
 //! (step 0.02 s, the backend's options); (b) `SumoSim` steps the same simulation over
@@ -8,10 +8,10 @@
 
 use std::time::Instant;
 
-use riskmerge_sim::sumo::net::{net_file, route_file};
-use riskmerge_sim::sumo::process::find_tool;
-use riskmerge_sim::sumo::{SumoConfig, SumoSim};
-use riskmerge_sim::{Condition, EgoCommand, ScenarioConfig, ScenarioKind};
+use riskmerge_sim_bridge::sumo::net::{net_file, route_file};
+use riskmerge_sim_bridge::sumo::process::find_tool;
+use riskmerge_sim_bridge::sumo::{SumoConfig, SumoSim};
+use riskmerge_sim_bridge::{Condition, EgoCommand, ScenarioConfig, ScenarioKind};
 
 fn cpu_s(who: i32) -> f64 {
     // SAFETY: getrusage writes into the zeroed struct we pass.

@@ -11,7 +11,7 @@ use crate::ego::{EgoMission, EgoState};
 use crate::error::ConfigError;
 use crate::merging::AcceptedGap;
 use crate::outcome::{EgoCommand, StepOutcome};
-use crate::queries::{LeaderLink, Neighbor};
+use crate::queries::{LeaderLink, Neighbour};
 use crate::road::Road;
 use crate::sim::Sim;
 use crate::sumo::{SumoConfig, SumoError, SumoSim};
@@ -85,9 +85,9 @@ pub trait TrafficBackend {
     /// Ground truth of one vehicle.
     fn vehicle(&self, id: VehicleId) -> Option<VehicleSnapshot>;
     /// Nearest vehicle in `lane` ahead of `id`.
-    fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbor>;
+    fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbour>;
     /// Nearest vehicle in `lane` behind `id`.
-    fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbor>;
+    fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbour>;
     /// Every vehicle with its own leader.
     fn leaders(&self) -> Vec<LeaderLink>;
     /// Gaps accepted by human merging vehicles.
@@ -131,10 +131,10 @@ macro_rules! delegate_queries {
         fn vehicle(&self, id: VehicleId) -> Option<VehicleSnapshot> {
             <$t>::vehicle(self, id)
         }
-        fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+        fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
             <$t>::leader(self, id, lane)
         }
-        fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+        fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
             <$t>::follower(self, id, lane)
         }
         fn leaders(&self) -> Vec<LeaderLink> {

@@ -54,7 +54,7 @@ pub use inflow::InflowStats;
 pub use merging::AcceptedGap;
 pub use outcome::{EgoCommand, StepOutcome};
 pub use params::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
-pub use queries::{LeaderLink, Neighbor};
+pub use queries::{LeaderLink, Neighbour};
 pub use road::{LaneGeometry, MergeGeometry, OffRoad, Road};
 pub use sim::Sim;
 pub use vehicle::{EGO_ID, Origin, VehicleId, VehicleSnapshot};

@@ -1,6 +1,6 @@
 //! Loading [`ScenarioConfig`] the ROS 2 way (parameter files + `-p` overrides) through
 //! `riskmerge_params`. The shipped file `config/sim_bridge.param.yaml` is the
-//! [`Default`] written out (`cargo run -p riskmerge_sim --example write_params`), so loading
+//! [`Default`] written out (`cargo run -p riskmerge_sim_bridge --example write_params`), so loading
 //! it first and then the user's files changes only what those files set.
 
 use std::path::Path;

@@ -15,7 +15,7 @@ use crate::vehicle::{Vehicle, VehicleId, VehicleSnapshot};
 
 /// A neighbouring vehicle and the gap to it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Neighbor {
+pub struct Neighbour {
     /// The neighbour's id.
     pub id: VehicleId,
     /// Bumper-to-bumper gap (m); negative when they overlap along x.
@@ -36,7 +36,7 @@ pub struct LeaderLink {
     /// Its lane (by centre).
     pub lane: Option<u8>,
     /// Its leader, if any.
-    pub leader: Option<Neighbor>,
+    pub leader: Option<Neighbour>,
 }
 
 /// The ground-truth queries over a vehicle list and its lane index (shared by the
@@ -66,14 +66,14 @@ impl Truth<'_> {
         self.vehicles.iter().position(|v| v.id == id)
     }
 
-    fn neighbor(&self, slot: usize, other: usize, other_ahead: bool) -> Neighbor {
+    fn neighbour(&self, slot: usize, other: usize, other_ahead: bool) -> Neighbour {
         let (me, o) = (&self.vehicles[slot], &self.vehicles[other]);
         let gap = if other_ahead {
             o.rear() - me.front()
         } else {
             me.rear() - o.front()
         };
-        Neighbor {
+        Neighbour {
             id: o.id,
             gap,
             speed: o.v,
@@ -83,19 +83,19 @@ impl Truth<'_> {
 
     /// Nearest vehicle in `lane` ahead of vehicle `id` (by centre x), whichever lane `id`
     /// is in.
-    pub fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+    pub fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
         let slot = self.slot_of(id)?;
         let v = &self.vehicles[slot];
         let l = self.index.ahead(lane, v.x, v.id)?;
-        Some(self.neighbor(slot, l, true))
+        Some(self.neighbour(slot, l, true))
     }
 
     /// Nearest vehicle in `lane` behind vehicle `id` (by centre x).
-    pub fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+    pub fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
         let slot = self.slot_of(id)?;
         let v = &self.vehicles[slot];
         let f = self.index.behind(lane, v.x, v.id)?;
-        Some(self.neighbor(slot, f, false))
+        Some(self.neighbour(slot, f, false))
     }
 
     /// Every vehicle with its own leader (lane of its centre), for TET/TIT over all vehicles.
@@ -107,7 +107,7 @@ impl Truth<'_> {
                 let lane = self.index.lane_by_centre(slot);
                 let leader = lane
                     .and_then(|k| self.index.ahead(k, v.x, v.id))
-                    .map(|l| self.neighbor(slot, l, true));
+                    .map(|l| self.neighbour(slot, l, true));
                 LeaderLink {
                     id: v.id,
                     speed: v.v,
@@ -152,12 +152,12 @@ impl Sim {
 
     /// Nearest vehicle in `lane` ahead of vehicle `id` (by centre x), whichever lane `id`
     /// is in.
-    pub fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+    pub fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
         self.truth().leader(id, lane)
     }
 
     /// Nearest vehicle in `lane` behind vehicle `id` (by centre x).
-    pub fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+    pub fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
         self.truth().follower(id, lane)
     }
 

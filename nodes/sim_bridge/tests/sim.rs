@@ -1,7 +1,7 @@
 //! Integration tests of the traffic simulator through its public API.
 
 use riskmerge_dynamics::idm::Leader;
-use riskmerge_sim::{
+use riskmerge_sim_bridge::{
     Condition, EGO_ID, EgoCommand, OffRoad, Origin, ScenarioConfig, ScenarioKind, Sim, StepOutcome,
     VehicleSnapshot,
 };

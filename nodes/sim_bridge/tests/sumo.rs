@@ -5,10 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use riskmerge_dynamics::idm::{IdmParams, Leader};
-use riskmerge_sim::sumo::net::generate_all;
-use riskmerge_sim::sumo::process::find_tool;
-use riskmerge_sim::sumo::{SumoConfig, SumoError, SumoSim};
-use riskmerge_sim::{
+use riskmerge_sim_bridge::sumo::net::generate_all;
+use riskmerge_sim_bridge::sumo::process::find_tool;
+use riskmerge_sim_bridge::sumo::{SumoConfig, SumoError, SumoSim};
+use riskmerge_sim_bridge::{
     BackendKind, Condition, EGO_ID, EgoCommand, ScenarioConfig, ScenarioKind, StepOutcome,
     TrafficBackend, open_backend,
 };

@@ -11,7 +11,7 @@
 
 use riskmerge_experiment::calibration::{Calibration, calibrate};
 use riskmerge_experiment::{ExperimentConfig, ExperimentError, Strategy};
-use riskmerge_sim::{ScenarioConfig, ScenarioKind};
+use riskmerge_sim_bridge::{ScenarioConfig, ScenarioKind};
 
 use crate::suite_params::SuiteParams;
 
@@ -45,7 +45,7 @@ pub fn calibration_for(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use riskmerge_sim::Condition;
+    use riskmerge_sim_bridge::Condition;
 
     #[test]
     fn only_merge_gap_strategies_calibrate() {

@@ -1,8 +1,8 @@
 //! The riskmerge node suite over DDS: one process per node, each a thin binary around its
 //! crate's stage (the same code the in-process experiment runner calls).
 //!
-//! The problem: the node libraries (`riskmerge_sim`, `riskmerge_perception`,
-//! `riskmerge_risk`, `riskmerge_planner`, `riskmerge_control`) are pure step functions on
+//! The problem: the node libraries (`riskmerge_sim_bridge`, `riskmerge_perception`,
+//! `riskmerge_risk_assessment`, `riskmerge_planner`, `riskmerge_control`) are pure step functions on
 //! `riskmerge_msgs` messages. This crate wires them to ROS 2 topics with `riskmerge_ros`,
 //! with the same parameters, clock, diagnostics, shutdown and bad-input handling in every
 //! node, and runs them in two clock modes:

@@ -7,7 +7,7 @@ use riskmerge_experiment::run::planner_config;
 use riskmerge_params::RosArgs;
 use riskmerge_planner::PlannerConfig;
 use riskmerge_planner::stage::StageConfig;
-use riskmerge_sim::{EgoMission, ScenarioConfig};
+use riskmerge_sim_bridge::{EgoMission, ScenarioConfig};
 
 use crate::runtime::Fail;
 use crate::suite_params::{SuiteParams, generated_defaults, load_embedded};
@@ -16,8 +16,8 @@ use crate::suite_params::{SuiteParams, generated_defaults, load_embedded};
 /// `-p sim_bridge:...`), with the suite's scenario and condition.
 pub fn scenario(ros_args: &RosArgs, suite: &SuiteParams) -> Result<ScenarioConfig, Fail> {
     let defaults = (
-        riskmerge_sim::DEFAULT_PARAM_FILE,
-        riskmerge_sim::DEFAULT_PARAM_FILE_NAME,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
     );
     let mut sim = load_embedded::<ScenarioConfig>(ros_args, defaults)?;
     sim.kind = suite.scenario;

@@ -14,7 +14,7 @@ use riskmerge_params::{
     RosArgs, from_params,
 };
 use riskmerge_ros::NodeHandle;
-use riskmerge_sim::{Condition, ScenarioKind};
+use riskmerge_sim_bridge::{Condition, ScenarioKind};
 use serde::{Deserialize, Serialize};
 
 /// How simulated time advances.
@@ -109,7 +109,7 @@ impl NodeConfig for SuiteParams {
 
 impl SuiteParams {
     /// The mission lanes (start, target) of the scenario, as the simulator sets them.
-    pub fn mission_lanes(&self, sim: &riskmerge_sim::ScenarioConfig) -> (u8, u8) {
+    pub fn mission_lanes(&self, sim: &riskmerge_sim_bridge::ScenarioConfig) -> (u8, u8) {
         match self.scenario {
             ScenarioKind::Merge => (0, 1),
             ScenarioKind::LaneChange => (sim.ego.lane_change_lane, 3),
@@ -260,8 +260,8 @@ pub fn command_line(arg: &str) -> Origin {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use riskmerge_risk::RiskConfig;
-    use riskmerge_risk::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+    use riskmerge_risk_assessment::RiskConfig;
+    use riskmerge_risk_assessment::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
 
     const DEFAULTS: (&str, &str) = (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME);
 

@@ -11,7 +11,7 @@
 //! metre off.
 
 use riskmerge_experiment::{ExperimentConfig, PerceptionKind, RunSpec, Strategy, run_one};
-use riskmerge_sim::{Condition, ScenarioKind};
+use riskmerge_sim_bridge::{Condition, ScenarioKind};
 
 #[test]
 fn sensors_mode_merges_stay_on_the_road() {

@@ -1,4 +1,4 @@
-//! `riskmerge bag rerisk`: re-runs the risk stage (`riskmerge_risk::stage::RiskStage`, the
+//! `riskmerge bag rerisk`: re-runs the risk stage (`riskmerge_risk_assessment::stage::RiskStage`, the
 //! code the `risk_assessment` node runs) offline on a bag's perception topic
 //! (`riskmerge_msgs/msg/Surroundings`) and compares each result with the `MergeRisk` recorded
 //! for the same perception stamp, field by field (exact unless `--tolerance`). `cycle` is
@@ -14,8 +14,8 @@ use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
 use riskmerge_recorder::bag::{for_each_message, resolve};
 use riskmerge_recorder::flatten::flatten;
 use riskmerge_recorder::reader::Flow;
-use riskmerge_risk::RiskConfig;
-use riskmerge_risk::stage::RiskStage;
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_risk_assessment::stage::RiskStage;
 
 use crate::cmd::UsageError;
 

@@ -12,7 +12,7 @@ use riskmerge_calib::dist::Dist;
 use riskmerge_calib::gaps::{GapFits, Side};
 use riskmerge_calib::logit::Coefficient;
 use riskmerge_params::{NodeConfig, to_param_yaml};
-use riskmerge_risk::RiskConfig;
+use riskmerge_risk_assessment::RiskConfig;
 use serde_json::{Map, Value, json};
 
 use super::usage;

@@ -1,5 +1,5 @@
 //! `fit gaps --simulate`: record lead and lag gaps of human merging vehicles in our traffic
-//! simulator (riskmerge_sim), labelled with the TTC-based risk status of METHOD.md §1.
+//! simulator (riskmerge_sim_bridge), labelled with the TTC-based risk status of METHOD.md §1.
 //!
 //! Traffic-only merge runs (no AV) for each condition; every `sample_s` seconds, every human
 //! vehicle whose centre is in the merge lane (lane 0) inside the merge zone contributes its
@@ -14,9 +14,9 @@
 
 use anyhow::{Result, anyhow};
 use riskmerge_calib::gaps::{GapRecord, Side};
-use riskmerge_risk::{RiskConfig, conflict, ttc};
-use riskmerge_sim::road::MERGE_TARGET_LANE;
-use riskmerge_sim::{
+use riskmerge_risk_assessment::{RiskConfig, conflict, ttc};
+use riskmerge_sim_bridge::road::MERGE_TARGET_LANE;
+use riskmerge_sim_bridge::{
     Condition, EgoCommand, Origin, ScenarioConfig, ScenarioKind, Sim, StepOutcome,
 };
 

@@ -8,7 +8,7 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 use anyhow::{Context, Result, anyhow};
 use riskmerge_numcsv::{ByteRecord, CsvError, NumericCsv};
-use riskmerge_risk::RiskModel;
+use riskmerge_risk_assessment::RiskModel;
 
 use super::{Job, usage};
 

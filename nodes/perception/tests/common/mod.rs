@@ -3,8 +3,8 @@
 
 use riskmerge_perception::PerceptionInputs;
 use riskmerge_sensors::{SensorSuite, SensorsConfig};
-use riskmerge_sim::road::Road;
-use riskmerge_sim::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
+use riskmerge_sim_bridge::road::Road;
+use riskmerge_sim_bridge::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
 
 /// A car `id` (0 = the AV) at (x, y), heading along the road at `speed`.
 pub fn car(id: u32, x: f64, y: f64, speed: f64) -> VehicleSnapshot {

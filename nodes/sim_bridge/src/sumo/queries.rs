@@ -5,7 +5,7 @@ use crate::config::ScenarioConfig;
 use crate::detector::DetectorReading;
 use crate::ego::{EgoMission, EgoState, ego_state, mission_of};
 use crate::merging::AcceptedGap;
-use crate::queries::{LeaderLink, Neighbor, Truth};
+use crate::queries::{LeaderLink, Neighbour, Truth};
 use crate::road::{MERGE_TARGET_LANE, Road};
 use crate::sumo::sim::SumoSim;
 use crate::vehicle::{Origin, VehicleId, VehicleSnapshot};
@@ -59,12 +59,12 @@ impl SumoSim {
     }
 
     /// Nearest vehicle in `lane` ahead of vehicle `id` (by centre x).
-    pub fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+    pub fn leader(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
         self.truth().leader(id, lane)
     }
 
     /// Nearest vehicle in `lane` behind vehicle `id` (by centre x).
-    pub fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbor> {
+    pub fn follower(&self, id: VehicleId, lane: u8) -> Option<Neighbour> {
         self.truth().follower(id, lane)
     }
 

@@ -143,7 +143,7 @@ impl SumoSim {
             if !p.is_file() {
                 return Err(SumoError::NetworkFile {
                     path: p.clone(),
-                    reason: "missing: generate it with `cargo run -p riskmerge_sim --example \
+                    reason: "missing: generate it with `cargo run -p riskmerge_sim_bridge --example \
                              gen_sumo`"
                         .to_string(),
                 });

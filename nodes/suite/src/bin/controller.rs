@@ -19,17 +19,17 @@ use riskmerge_experiment::controller::ControllerStage;
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_nodes::boundary::check_surroundings;
-use riskmerge_nodes::lockstep::{Join, Progress, Seen, stamp_ns};
-use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
-use riskmerge_nodes::suite_params::{
+use riskmerge_suite::boundary::check_surroundings;
+use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
+use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
+use riskmerge_suite::suite_params::{
     ClockMode, SuiteParams, generated_defaults, load, load_embedded,
 };
-use riskmerge_nodes::topics;
-use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::{Ticker, Woke, wait_two};
 use riskmerge_perception::OUTPUT_FRAME_ID;
 use riskmerge_ros::{RosTime, setup_node};
-use riskmerge_sim::ScenarioConfig;
+use riskmerge_sim_bridge::ScenarioConfig;
 
 /// The planner state the controller uses when the planner is silent: keep the lane,
 /// decelerate comfortably.
@@ -69,8 +69,8 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     )?;
     let suite = loaded.suite.clone();
     let sim_defaults = (
-        riskmerge_sim::DEFAULT_PARAM_FILE,
-        riskmerge_sim::DEFAULT_PARAM_FILE_NAME,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
     );
     let sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
     let mut stage = ControllerStage::new(&loaded.config, sim.road.lane_width)

@@ -1,7 +1,7 @@
 //! `fault_injector`: relays one topic (`input_topic` -> `output_topic`, any type, raw CDR
 //! bytes) and injects a fault into it over a window of the node clock: drop a share of the
 //! samples, freeze the stream on its last sample, or delay it
-//! ([`riskmerge_nodes::faults`] has the rules). For the fault-injection tests: remap a
+//! ([`riskmerge_suite::faults`] has the rules). For the fault-injection tests: remap a
 //! node's input to `output_topic`, and run one relay per faulty topic with
 //! `-r __node:=<name>`.
 //!
@@ -16,13 +16,13 @@
 
 use std::time::{Duration, Instant};
 
-use riskmerge_nodes::faults::{
+use riskmerge_suite::faults::{
     DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME, FaultConfig, FaultCounters, FaultMode, FaultRelay,
     Phase,
 };
-use riskmerge_nodes::runtime::{Fail, exit_with};
-use riskmerge_nodes::suite_params::load;
-use riskmerge_nodes::topics;
+use riskmerge_suite::runtime::{Fail, exit_with};
+use riskmerge_suite::suite_params::load;
+use riskmerge_suite::topics;
 use riskmerge_ros::{Check, Clock, Diagnostics, NodeSetup, RawPublisher, Throttle, setup_node};
 
 /// Poll period of the input and the clock.

@@ -20,14 +20,14 @@ use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{LaneMarking, Surroundings};
 use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
-use riskmerge_nodes::lockstep::{Progress, Seen, stamp_ns};
-use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
-use riskmerge_nodes::suite_params::{generated_defaults, load, load_embedded};
-use riskmerge_nodes::topics;
-use riskmerge_nodes::wait::{Ticker, Woke, wait_one};
+use riskmerge_suite::lockstep::{Progress, Seen, stamp_ns};
+use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
+use riskmerge_suite::suite_params::{generated_defaults, load, load_embedded};
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::{Ticker, Woke, wait_one};
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
 use riskmerge_ros::{Check, RosSubscription, setup_node};
-use riskmerge_sim::{Road, ScenarioConfig};
+use riskmerge_sim_bridge::{Road, ScenarioConfig};
 use serde::de::DeserializeOwned;
 
 fn drain<T: DeserializeOwned + 'static>(
@@ -64,8 +64,8 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     )?;
     let suite = loaded.suite.clone();
     let sim_defaults = (
-        riskmerge_sim::DEFAULT_PARAM_FILE,
-        riskmerge_sim::DEFAULT_PARAM_FILE_NAME,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
     );
     let mut sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
     sim.kind = suite.scenario;

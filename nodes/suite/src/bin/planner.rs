@@ -1,12 +1,12 @@
 //! `planner`: `/perception/surroundings` + `/risk/merge` -> `/planner/state` and
 //! `/planner/events` (`ManeuverEvent`), with `riskmerge_planner::stage::PlannerStage` (the
 //! in-process runner's code). The lane-change risk of its cycles is published by
-//! `risk_assessment` (`/risk/lane_change`, see `riskmerge_nodes::lane_change_risk`).
+//! `risk_assessment` (`/risk/lane_change`, see `riskmerge_suite::lane_change_risk`).
 //!
 //! The scenario, strategy and mission lanes come from the shared `suite.*` parameters
 //! (`riskmerge_experiment::run::planner_config`, as in the runner). The `gap50` / `gap85`
 //! merge strategies get their critical gaps from the calibration pass of
-//! `riskmerge experiment` (`riskmerge_nodes::gaps`), run at start-up before the node's
+//! `riskmerge experiment` (`riskmerge_suite::gaps`), run at start-up before the node's
 //! writers appear.
 //!
 //! Lockstep: the cycle of stamp t_k runs once both inputs stamped t_k are there (if the
@@ -18,14 +18,14 @@
 use std::time::{Duration, Instant};
 
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, MergeRisk, PlannerState, Surroundings};
-use riskmerge_nodes::boundary::{check_surroundings, unknown};
-use riskmerge_nodes::gaps::calibration_for;
-use riskmerge_nodes::lockstep::{Join, Progress, Seen, stamp_ns};
-use riskmerge_nodes::planning::{planner_setup, scenario};
-use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
-use riskmerge_nodes::suite_params::{ClockMode, load};
-use riskmerge_nodes::topics;
-use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
+use riskmerge_suite::boundary::{check_surroundings, unknown};
+use riskmerge_suite::gaps::calibration_for;
+use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
+use riskmerge_suite::planning::{planner_setup, scenario};
+use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
+use riskmerge_suite::suite_params::{ClockMode, load};
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::{Ticker, Woke, wait_two};
 use riskmerge_planner::PlannerConfig;
 use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
 use riskmerge_planner::stage::{PlannerStage, StageOutput};

@@ -1,6 +1,6 @@
 //! `risk_assessment`: `/perception/surroundings` -> `/risk/merge` (`MergeRisk`, both sides'
 //! inputs, prior, likelihoods, posterior, threshold, vehicle-seen flags) every cycle, with
-//! `riskmerge_risk::stage::RiskStage` (the in-process runner's code).
+//! `riskmerge_risk_assessment::stage::RiskStage` (the in-process runner's code).
 //!
 //! Every `Surroundings` is processed once, in stamp order; a resent stamp is answered with
 //! the cached message; an older one is ignored. A sample with a non-finite value is
@@ -11,7 +11,7 @@
 //! `/risk/lane_change` (`LaneChangeRisk`: stage 1a/1b/2 optima, t1/t2 risk, TTCs,
 //! decision) for every cycle that evaluates a lane-change stage, computed from the same
 //! `Surroundings` with the planner library's lane-change stage
-//! (`riskmerge_nodes::lane_change_risk`; the planner configuration comes from the
+//! (`riskmerge_suite::lane_change_risk`; the planner configuration comes from the
 //! `/planner` entries of the parameter files, as the planner node reads it). The lane-change
 //! stage sees every input the planner sees, rejected ones included (the planner's own input
 //! checks decide on them), so its stage transitions stay the planner's.
@@ -19,18 +19,18 @@
 use std::time::Duration;
 
 use riskmerge_msgs::riskmerge_msgs::msg::{LaneChangeRisk, MergeRisk, Surroundings};
-use riskmerge_nodes::boundary::check_surroundings;
-use riskmerge_nodes::lane_change_risk::LaneChangeRiskStage;
-use riskmerge_nodes::lockstep::{Progress, Seen, stamp_ns};
-use riskmerge_nodes::planning::planner_setup;
-use riskmerge_nodes::runtime::{Fail, Runtime, exit_with};
-use riskmerge_nodes::suite_params::{load, load_embedded};
-use riskmerge_nodes::topics;
-use riskmerge_nodes::wait::{Ticker, Woke, wait_one};
+use riskmerge_suite::boundary::check_surroundings;
+use riskmerge_suite::lane_change_risk::LaneChangeRiskStage;
+use riskmerge_suite::lockstep::{Progress, Seen, stamp_ns};
+use riskmerge_suite::planning::planner_setup;
+use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
+use riskmerge_suite::suite_params::{load, load_embedded};
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::{Ticker, Woke, wait_one};
 use riskmerge_planner::PlannerConfig;
-use riskmerge_risk::RiskConfig;
-use riskmerge_risk::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
-use riskmerge_risk::stage::RiskStage;
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_risk_assessment::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+use riskmerge_risk_assessment::stage::RiskStage;
 use riskmerge_ros::setup_node;
 
 fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {

@@ -35,24 +35,24 @@ use riskmerge_experiment::{ExperimentConfig, PerceptionKind, RunSpec};
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::diagnostic_msgs::msg::DiagnosticArray;
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
-use riskmerge_nodes::lockstep::stamp_ns;
-use riskmerge_nodes::monitor::{RunMonitor, summary_json};
-use riskmerge_nodes::runtime::Fail;
-use riskmerge_nodes::suite_params::{
+use riskmerge_suite::lockstep::stamp_ns;
+use riskmerge_suite::monitor::{RunMonitor, summary_json};
+use riskmerge_suite::runtime::Fail;
+use riskmerge_suite::suite_params::{
     ClockMode, Loaded, SuiteParams, generated_defaults, load, load_embedded,
 };
-use riskmerge_nodes::topics;
-use riskmerge_nodes::wait::{Ticker, Woke, wait_two};
-use riskmerge_nodes::watchdog::NodeWatch;
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::{Ticker, Woke, wait_two};
+use riskmerge_suite::watchdog::NodeWatch;
 use riskmerge_planner::PlannerConfig;
-use riskmerge_risk::RiskConfig;
-use riskmerge_risk::stage::sec_to_stamp;
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_risk_assessment::stage::sec_to_stamp;
 use riskmerge_ros::{
     Check, Diagnostics, NodeHandle, Rate, RosSubscription, RosTime, Shutdown, Throttle, Tick,
     setup_node,
 };
 use riskmerge_sensors::SensorsConfig;
-use riskmerge_sim::{EgoCommand, ScenarioConfig, StepOutcome, open_backend};
+use riskmerge_sim_bridge::{EgoCommand, ScenarioConfig, StepOutcome, open_backend};
 
 /// Everything the node is configured with.
 struct Setup {
@@ -73,8 +73,8 @@ fn spec(s: &SuiteParams) -> RunSpec {
 
 fn configure(node: &NodeHandle, ros_args: &riskmerge_params::RosArgs) -> Result<Setup, Fail> {
     let defaults = (
-        riskmerge_sim::DEFAULT_PARAM_FILE,
-        riskmerge_sim::DEFAULT_PARAM_FILE_NAME,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
     );
     let Loaded {
         config: mut sim,
@@ -87,8 +87,8 @@ fn configure(node: &NodeHandle, ros_args: &riskmerge_params::RosArgs) -> Result<
     let risk = load_embedded::<RiskConfig>(
         ros_args,
         (
-            riskmerge_risk::config::DEFAULT_PARAM_FILE,
-            riskmerge_risk::config::DEFAULT_PARAM_FILE_NAME,
+            riskmerge_risk_assessment::config::DEFAULT_PARAM_FILE,
+            riskmerge_risk_assessment::config::DEFAULT_PARAM_FILE_NAME,
         ),
     )?;
     let planner = load_embedded::<PlannerConfig>(
@@ -481,7 +481,7 @@ fn run(
 
 fn in_process(setup: &Setup) -> Result<serde_json::Value, Fail> {
     // The gap strategies' critical gaps: the same calibration pass the planner node runs.
-    let gaps = riskmerge_nodes::gaps::calibration_for(&setup.suite, &setup.sim)
+    let gaps = riskmerge_suite::gaps::calibration_for(&setup.suite, &setup.sim)
         .map_err(|e| Fail(1, format!("critical-gap calibration: {e}")))?
         .map(|c| c.gaps);
     let r = riskmerge_experiment::run_one(&spec(&setup.suite), &setup.exp, gaps)
