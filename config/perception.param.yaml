@@ -1,18 +1,13 @@
 # Perception (riskmerge_perception::PerceptionConfig). Units: SI (m, s, rad, m/s, m/s²);
 # psd = spectral density of the white noise driving a filter (jerk: m²/s⁵, accel: m²/s³).
-# map and radars/ego_sensors repeat the simulator road and config/sensors.param.yaml (a test
-# checks the defaults agree). The perception node replaces map.lane_width_m, lowest_lane and
-# merge_end_x_m with the road of the scenario it runs (suite.scenario), as the in-process
-# runner does. Generated from the Rust defaults (the one source):
+# The road is the map (`map.*`, config/map/<scenario>.param.yaml, the file sim_bridge reads
+# too). radars/ego_sensors repeat config/sensors.param.yaml as a real stack knows its sensors
+# from calibration (a test in riskmerge_sim_bridge checks the defaults agree). Generated from
+# the Rust defaults (the one source):
 #   cargo run -p riskmerge_perception --example write_perception_params > config/perception.param.yaml
 # (then re-add this header). A test checks this file equals the defaults.
 perception:
   ros__parameters:
-    map:
-      lane_width_m: 3.7
-      lowest_lane: 0
-      highest_lane: 3
-      merge_end_x_m: 725.0
     origin:
       latitude_deg: 34.6834
       longitude_deg: -82.8374

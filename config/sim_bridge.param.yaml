@@ -2,7 +2,9 @@
 # m/s², rad); demands in veh/h. Generated from the Rust defaults, the one source:
 #   cargo run -p riskmerge_sim_bridge --example write_params > config/sim_bridge.param.yaml
 # (tests/params_file.rs checks this file equals them). Optional, absent here:
-# demand_veh_h_per_lane overrides the condition's demand (veh/h/lane).
+# demand_veh_h_per_lane overrides the condition's demand (veh/h/lane). The road itself (lanes,
+# lane width, merge lane, length, speed limit) is the map, config/map/<scenario>.param.yaml
+# (`map.*`, read by sim_bridge, perception and the controller).
 sim_bridge:
   ros__parameters:
     kind: "merge"
@@ -13,18 +15,11 @@ sim_bridge:
     max_run_s: 120.0
     dt: 0.02
     decision_interval_s: 0.2
-    speed_limit: 29.166666666666664
     insert_ego: true
     road:
-      lane_width: 3.7
       merge:
-        length: 1400.0
-        ramp_start_x: 450.0
-        merge_start_x: 600.0
-        merge_length: 125.0
         detectors_x: [400.0, 1000.0]
       lane_change:
-        length: 2000.0
         detectors_x: [300.0, 1500.0]
     drivers:
       v0_factor:

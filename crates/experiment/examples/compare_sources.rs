@@ -15,7 +15,7 @@ fn main() {
     };
     let seed = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
     let cfg = ScenarioConfig::new(kind, Condition::NearCongested);
-    let Ok(mut sim) = Sim::new(&cfg, seed) else {
+    let Ok(mut sim) = Sim::new(&cfg, &cfg.kind.map(), seed) else {
         return;
     };
     let Ok(mut sensors) = Sensors::new(&sim, seed) else {

@@ -65,7 +65,7 @@ fn main() {
         let scfg = scenario_config(&spec, &cfg);
         // The warm-up alone: the same simulator `run_one` builds first.
         let t0 = Instant::now();
-        let sim = match Sim::new(&scfg, seed) {
+        let sim = match Sim::new(&scfg, &scfg.kind.map(), seed) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("rtf_bench: seed {seed}: simulator: {e}");

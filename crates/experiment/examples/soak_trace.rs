@@ -54,7 +54,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let cfg = ExperimentConfig::default();
     let mut scfg = scenario_config(&spec, &cfg);
     d.perturbation.apply_scenario(&mut scfg);
-    let mut sim = Sim::new(&scfg, seed)?;
+    let mut sim = Sim::new(&scfg, &scfg.kind.map(), seed)?;
     let sensors = d.perturbation.sensors(&SensorsConfig::default());
     let mut source = Sensors::with_config(&sim, &sensors, seed ^ SENSOR_NOISE_SEED)?;
     let gaps = if strategy == Strategy::Risk {

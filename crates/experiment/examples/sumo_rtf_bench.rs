@@ -70,7 +70,7 @@ fn main() {
         tcfg.insert_ego = false;
         tcfg.max_run_s = r.detail.sim_time_s.max(scfg.dt);
         let t = Instant::now();
-        let mut sim = SumoSim::new(&tcfg, seed, &cfg.sumo)
+        let mut sim = SumoSim::new(&tcfg, &tcfg.kind.map(), seed, &cfg.sumo)
             .unwrap_or_else(|e| fail(format!("seed {seed}: {e}")));
         let traci_warm_wall = t.elapsed().as_secs_f64();
         loop {

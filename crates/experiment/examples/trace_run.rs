@@ -47,7 +47,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let cfg = ExperimentConfig::default();
     let scfg = scenario_config(&spec, &cfg);
-    let mut sim = Sim::new(&scfg, seed)?;
+    let mut sim = Sim::new(&scfg, &scfg.kind.map(), seed)?;
     let mut stack = Stack::new(&spec, &cfg, &sim, None)?;
     let mut source = GroundTruth;
     let merge_end = sim.road().merge_end_x();

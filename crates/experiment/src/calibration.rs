@@ -84,7 +84,7 @@ pub fn calibrate(
     s.max_run_s = cfg.calibration_s;
     s.backend = cfg.backend;
     s.sumo = cfg.sumo.clone();
-    let mut sim = open_backend(s.backend, &s, cfg.calibration_seed, &s.sumo)?;
+    let mut sim = open_backend(s.backend, &s, &s.kind.map(), cfg.calibration_seed, &s.sumo)?;
     sim.reset_detectors();
     let start = sim.time();
     while !sim.step(&EgoCommand::default())?.is_terminal() {}

@@ -99,7 +99,7 @@ pub fn run_perturbed(
     if let Some(p) = perturbation {
         p.apply_scenario(&mut scfg);
     }
-    let mut sim = open_backend(scfg.backend, &scfg, spec.seed, &scfg.sumo)?;
+    let mut sim = open_backend(scfg.backend, &scfg, &scfg.kind.map(), spec.seed, &scfg.sumo)?;
     let noise_seed = spec.seed ^ SENSOR_NOISE_SEED;
     let mut source: Box<dyn PerceptionSource> = match (cfg.perception, perturbation) {
         (PerceptionKind::GroundTruth, _) => Box::new(GroundTruth),
@@ -123,7 +123,7 @@ pub fn run_perturbed(
         planner.set_critical_gaps(g);
     }
     let mut risk = RiskStage::new(cfg.risk.clone())?;
-    let mut controller = ControllerStage::new(&cfg.controller, scfg.road.lane_width)?;
+    let mut controller = ControllerStage::new(&cfg.controller, sim.road().lane_width)?;
     let mut monitor = RunMonitor::new(*spec, cfg, &scfg, &mission);
     let mut final_state: u8;
     let mut step: u64 = 0;

@@ -96,16 +96,6 @@ fn signalling(sim: &dyn TrafficBackend, n: Option<Neighbour>, target: u8) -> Opt
     })
 }
 
-/// The lane beyond `target` on its far side from `lane`, if the road has it.
-fn beyond(road: &riskmerge_sim_bridge::road::Road, lane: u8, target: u8) -> Option<u8> {
-    let k = match lane.cmp(&target) {
-        std::cmp::Ordering::Less => target.checked_add(1)?,
-        std::cmp::Ordering::Greater => target.checked_sub(1)?,
-        std::cmp::Ordering::Equal => return None,
-    };
-    road.lane(k).is_some().then_some(k)
-}
-
 impl PerceptionSource for GroundTruth {
     fn surroundings(
         &mut self,
@@ -127,7 +117,7 @@ impl PerceptionSource for GroundTruth {
             Some(k) => (sim.leader(EGO_ID, k), sim.follower(EGO_ID, k)),
             None => (None, None),
         };
-        let far = lane.and_then(|k| beyond(road, k, target));
+        let far = lane.and_then(|k| road.map.beyond(k, target));
         let merging = road
             .merge_end_x()
             .filter(|&e| lane == Some(1) && front_x <= e)
@@ -170,12 +160,12 @@ impl PerceptionSource for GroundTruth {
     }
 }
 
-/// Surroundings from simulated sensors (`riskmerge_sensors`) through the perception
+/// Surroundings from simulated sensors (`riskmerge_sim_bridge::sensors`) through the perception
 /// stage (`riskmerge_perception`), exactly as the perception node computes them: the
 /// sensors see the simulator's ground truth, perception sees only the sensor messages.
 #[derive(Debug, Clone)]
 pub struct Sensors {
-    suite: riskmerge_sensors::SensorSuite,
+    suite: riskmerge_sim_bridge::SensorSuite,
     perception: riskmerge_perception::Perception,
     target_lane: u8,
 }
@@ -197,15 +187,13 @@ impl Sensors {
         sensors: &riskmerge_sensors::SensorsConfig,
         noise_seed: u64,
     ) -> Result<Self, ExperimentError> {
-        let suite = riskmerge_sensors::SensorSuite::new(sensors, noise_seed)
+        let suite = riskmerge_sim_bridge::SensorSuite::new(sensors, noise_seed)
             .map_err(|e| ExperimentError::Perception(e.to_string()))?;
-        let mut cfg = riskmerge_perception::PerceptionConfig::default();
-        let road = sim.road();
-        cfg.map.lane_width_m = road.lane_width;
-        cfg.map.lowest_lane = road.rightmost_lane();
-        cfg.map.merge_end_x_m = road.merge_end_x();
-        let perception = riskmerge_perception::Perception::new(cfg)
-            .map_err(|e| ExperimentError::Perception(e.to_string()))?;
+        let perception = riskmerge_perception::Perception::new(
+            riskmerge_perception::PerceptionConfig::default(),
+            sim.road().map.clone(),
+        )
+        .map_err(|e| ExperimentError::Perception(e.to_string()))?;
         Ok(Sensors {
             suite,
             perception,

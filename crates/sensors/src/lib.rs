@@ -1,35 +1,20 @@
-//! Simulated sensors of the AV (METHOD.md §10: two lane-marking cameras, four radars, one
-//! GPS; plus wheel odometry for the AV's own speed).
+//! The AV's sensor layout as a deployed stack knows it (METHOD.md §10: two lane-marking
+//! cameras, four radars, one GPS, wheel odometry): where each sensor is mounted, its frame
+//! id, rate, range, field of view and noise figures ([`SensorsConfig`],
+//! `config/sensors.param.yaml`), the geodetic origin of the road frame ([`GeoOrigin`],
+//! [`geodetic`]), frame rotations ([`frames`]), the seconds ↔ ROS time conversion
+//! ([`time`]) and [`SensorFrame`], the messages of one step.
 //!
-//! The problem: perception must work from what an AV's sensors would report — noisy, at
-//! their own rates, sometimes missing, limited in range and field of view — never from the
-//! simulator's ground truth. This crate turns one ground-truth snapshot
-//! (`riskmerge_sim_bridge::VehicleSnapshot`s and the [`Road`](riskmerge_sim_bridge::Road)) at simulation
-//! time `t` into the ROS messages the sensors publish at that instant:
-//!
-//! - [`camera`]: `riskmerge_msgs/LaneMarking` left and right (markings rule in [`markings`]);
-//! - [`radar`]: `radar_msgs/RadarTracks` front, rear, left, right (frames and conventions
-//!   there);
-//! - [`gps`]: `sensor_msgs/NavSatFix` through the exact WGS84 conversion of [`geodetic`];
-//! - [`odometry`]: `geometry_msgs/TwistStamped` (speed, yaw rate).
-//!
-//! [`SensorSuite::step`] is called every simulation step; each sensor publishes when its
-//! schedule ([`time::Schedule`]) is due, drops a message with its dropout probability and
-//! adds noise from its own ChaCha8 stream of the sensor-noise seed ([`noise`]).
-//! [`SensorsConfig`] holds every parameter and default (`config/sensors.param.yaml`).
+//! Nothing here simulates: the simulated sensors that turn the simulator's ground truth
+//! into these messages live beside the simulator (`riskmerge_sim_bridge::sensors`), so
+//! perception links this crate without linking the simulator.
 #![warn(missing_docs)]
 
-pub mod camera;
 pub mod config;
 mod error;
 pub mod frames;
 pub mod geodetic;
-pub mod gps;
-pub mod markings;
-pub mod noise;
-pub mod odometry;
-pub mod radar;
-mod suite;
+mod messages;
 pub mod time;
 
 pub use config::{
@@ -37,4 +22,4 @@ pub use config::{
 };
 pub use error::{ConfigError, first_violation};
 pub use geodetic::LocalFrame;
-pub use suite::{SensorFrame, SensorSuite};
+pub use messages::SensorFrame;

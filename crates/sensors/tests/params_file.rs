@@ -2,7 +2,7 @@
 //! `riskmerge_params`, and a bad value must be reported with its key and range.
 
 use riskmerge_params::{ParamOverride, load_node_config};
-use riskmerge_sensors::{SensorSuite, SensorsConfig};
+use riskmerge_sensors::{SensorsConfig, first_violation};
 
 const PATH: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -36,7 +36,7 @@ fn out_of_range_values_name_the_key() {
     assert!(err.contains("radars.left.detection_probability"), "{err}");
     let mut cfg = SensorsConfig::default();
     cfg.gps.frame_id.clear();
-    let err = SensorSuite::new(&cfg, 0)
+    let err = first_violation(&cfg)
         .expect_err("empty frame id")
         .to_string();
     assert!(err.contains("gps.frame_id"), "{err}");

@@ -1,40 +1,16 @@
 //! Typed perception configuration; every default is in the [`Default`] impls here and
 //! `config/perception.param.yaml` mirrors them (a test checks it).
 //!
-//! The map and the sensor mounts repeat values of the simulator's road and of
-//! `config/sensors.param.yaml`: perception runs in its own process and knows the sensors only
-//! as a real stack knows them, from calibration. A test checks the defaults agree.
+//! The road is not here: perception reads the map (`riskmerge_map::MapConfig`, parameters
+//! `map.*` of `config/map/<scenario>.param.yaml`), the one source the simulator reads too.
+//! The sensor mounts repeat values of `config/sensors.param.yaml`: perception runs in its own
+//! process and knows the sensors only as a real stack knows them, from calibration. A test
+//! (in `riskmerge_sim_bridge`, which sees both) checks the defaults agree.
 
 use riskmerge_params::{Checker, NodeConfig, Range};
 use riskmerge_sensors::config::check_origin;
 use riskmerge_sensors::{GeoOrigin, Mount, SensorsConfig};
 use serde::{Deserialize, Serialize};
-
-/// The lane map (straight road along +x, lane k's centreline at `y = k · lane_width`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MapConfig {
-    /// Lane width (m).
-    pub lane_width_m: f64,
-    /// Lowest lane index (0 with a merge lane, 1 without).
-    pub lowest_lane: u8,
-    /// Highest (leftmost) lane index.
-    pub highest_lane: u8,
-    /// x of the merge lane's end (lane `lowest_lane` = 0 ends there); absent without one.
-    pub merge_end_x_m: Option<f64>,
-}
-
-impl Default for MapConfig {
-    fn default() -> Self {
-        // riskmerge_sim_bridge defaults: 3.7 m lanes, merge lane 600 + 125 m.
-        MapConfig {
-            lane_width_m: 3.7,
-            lowest_lane: 0,
-            highest_lane: 3,
-            merge_end_x_m: Some(725.0),
-        }
-    }
-}
 
 /// One radar as perception knows it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -174,8 +150,6 @@ pub struct Freshness {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PerceptionConfig {
-    /// Lane map.
-    pub map: MapConfig,
     /// Geodetic anchor of the road frame (as the GPS's).
     pub origin: GeoOrigin,
     /// AV length (m).
@@ -216,7 +190,6 @@ impl Default for PerceptionConfig {
             half_fov_rad: r.half_fov_rad,
         };
         PerceptionConfig {
-            map: MapConfig::default(),
             origin: s.gps.origin,
             ego_length_m: 5.0,
             neighbour_width_m: 1.8,
@@ -282,19 +255,6 @@ impl NodeConfig for PerceptionConfig {
     const NODE_NAME: &'static str = "perception";
 
     fn validate(&self, c: &mut Checker) {
-        c.group("map", |c| {
-            let m = &self.map;
-            c.range("lane_width_m", m.lane_width_m, Range::closed(2.0, 6.0));
-            c.rule(
-                "highest_lane",
-                m.highest_lane,
-                m.highest_lane >= m.lowest_lane && m.highest_lane <= 16,
-                "lowest_lane ..= 16",
-            );
-            if let Some(x) = m.merge_end_x_m {
-                c.range("merge_end_x_m", x, Range::closed(-1e5, 1e5));
-            }
-        });
         c.group("origin", |c| check_origin(c, &self.origin));
         c.range("ego_length_m", self.ego_length_m, Range::closed(1.0, 30.0));
         c.range(

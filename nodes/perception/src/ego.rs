@@ -18,7 +18,9 @@
 //!   caller sorts them so): the first GPS fix starts the lateral filter and the cameras of
 //!   the same instant already refine it.
 
-use crate::config::{EgoSensors, FilterConfig, MapConfig};
+use riskmerge_map::MapConfig;
+
+use crate::config::{EgoSensors, FilterConfig};
 use crate::kalman::Kinematic;
 use crate::lateral::{LateralFilter, LateralNoise};
 
@@ -225,7 +227,7 @@ mod tests {
         let c = PerceptionConfig::default();
         let mut sensors = c.ego_sensors.clone();
         sensors.camera_offset_sd_m = 0.05;
-        EgoEstimator::new(&c.filter, &c.map, &sensors)
+        EgoEstimator::new(&c.filter, &MapConfig::merge(), &sensors)
     }
 
     /// The AV at y = 4.0 (lane 1, 0.3 m left of its centre 3.7): the left marking (5.55) is

@@ -1,9 +1,11 @@
 //! The perception stage: raw sensor messages in, `riskmerge_msgs/Surroundings` out.
 
+use riskmerge_map::MapConfig;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_msgs::std_msgs::msg::Header;
+use riskmerge_params::Checker;
 use riskmerge_sensors::LocalFrame;
 use riskmerge_sensors::time::to_ros_time;
 
@@ -50,6 +52,7 @@ impl EgoMeas {
 #[derive(Debug, Clone)]
 pub struct Perception {
     cfg: PerceptionConfig,
+    map: MapConfig,
     frame: LocalFrame,
     ego: EgoEstimator,
     tracker: Tracker,
@@ -70,12 +73,23 @@ pub struct Perception {
 const START_UP_MAX_S: f64 = 1.0;
 
 impl Perception {
-    /// Perception with `cfg` (validated).
-    pub fn new(cfg: PerceptionConfig) -> Result<Perception, ConfigError> {
+    /// Perception with `cfg` on the road `map` (both validated; a map error names its
+    /// `map.*` key).
+    pub fn new(cfg: PerceptionConfig, map: MapConfig) -> Result<Perception, ConfigError> {
         riskmerge_sensors::first_violation(&cfg)?;
+        let mut check = Checker::new();
+        check.group(riskmerge_map::GROUP, |c| map.validate(c));
+        if let Some(v) = check.into_violations().into_iter().next() {
+            return Err(ConfigError {
+                key: v.key,
+                value: v.value,
+                allowed: v.allowed,
+            });
+        }
         Ok(Perception {
             frame: LocalFrame::new(&cfg.origin),
-            ego: EgoEstimator::new(&cfg.filter, &cfg.map, &cfg.ego_sensors),
+            ego: EgoEstimator::new(&cfg.filter, &map, &cfg.ego_sensors),
+            map,
             tracker: Tracker::new(&cfg.tracker, &cfg.filter),
             last_stamp: [f64::NEG_INFINITY; RADAR0 + 4],
             last_now: None,
@@ -94,6 +108,11 @@ impl Perception {
     /// The configuration.
     pub fn config(&self) -> &PerceptionConfig {
         &self.cfg
+    }
+
+    /// The road map.
+    pub fn map(&self) -> &MapConfig {
+        &self.map
     }
 
     /// Rejected-input counters (for `/diagnostics`) and the last step's details.
@@ -385,7 +404,7 @@ impl Perception {
 
     fn output(&self, inputs: &PerceptionInputs, now: f64) -> Surroundings {
         let e = self.ego.at(now);
-        let map = &self.cfg.map;
+        let map = &self.map;
         let mut out = Surroundings {
             stale_sensors: self.stale_streams(now),
             header: Header {

@@ -23,8 +23,8 @@ use riskmerge_msgs::geometry_msgs::msg::Point;
 use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
 use riskmerge_sensors::frames::rotate;
 
-use crate::config::MapConfig;
 use crate::tracker::TrackEstimate;
+use riskmerge_map::MapConfig;
 
 /// Which tracks in the lane beyond the target lane are `far_lead` / `far_lag`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -94,16 +94,6 @@ pub fn default_target(map: &MapConfig, lane: u8) -> Option<u8> {
     }
 }
 
-/// The lane beyond `target` on its far side from `lane`, if the map has it.
-pub fn beyond(map: &MapConfig, lane: u8, target: u8) -> Option<u8> {
-    let k = match lane.cmp(&target) {
-        std::cmp::Ordering::Less => target.checked_add(1)?,
-        std::cmp::Ordering::Greater => target.checked_sub(1)?,
-        std::cmp::Ordering::Equal => return None,
-    };
-    (k >= map.lowest_lane && k <= map.highest_lane).then_some(k)
-}
-
 /// Whether a vehicle centred at road-frame `y`, `half_width` to each side, reaches `lane`.
 pub fn occupies(map: &MapConfig, y: f64, half_width: f64, lane: u8) -> bool {
     let w = map.lane_width_m;
@@ -169,7 +159,7 @@ pub fn assign(
         let mut b = behind(k).into_iter();
         out.lag = b.next().unwrap_or_default();
         out.lag2 = b.next().unwrap_or_default();
-        if let Some(f) = beyond(map, ego.lane, k) {
+        if let Some(f) = map.beyond(ego.lane, k) {
             // Sideways speed over the road towards the target lane (the AV's own lateral
             // speed added back to the relative one).
             let towards = if k < f { -1.0 } else { 1.0 };
@@ -194,12 +184,13 @@ pub fn assign(
 mod tests {
     use super::*;
 
+    /// Lanes 0..=3 of 3.7 m and no merge-lane end.
     fn map() -> MapConfig {
         MapConfig {
-            lane_width_m: 3.7,
-            lowest_lane: 0,
-            highest_lane: 3,
+            ramp_start_x_m: None,
+            merge_start_x_m: None,
             merge_end_x_m: None,
+            ..MapConfig::merge()
         }
     }
 

@@ -9,7 +9,7 @@ fn one_second(c: &mut Criterion) {
     let mut group = c.benchmark_group("merge_1s");
     for condition in Condition::ALL {
         let cfg = ScenarioConfig::new(ScenarioKind::Merge, condition);
-        let Ok(sim) = Sim::new(&cfg, 1) else {
+        let Ok(sim) = Sim::new(&cfg, &cfg.kind.map(), 1) else {
             panic!("default merge config must be valid");
         };
         let steps = (1.0 / cfg.dt).round() as usize;

@@ -17,7 +17,7 @@ fn main() {
     };
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
     let cfg = ScenarioConfig::new(ScenarioKind::Merge, condition);
-    let mut sim = match Sim::new(&cfg, seed) {
+    let mut sim = match Sim::new(&cfg, &cfg.kind.map(), seed) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("{e}");

@@ -26,7 +26,7 @@ fn main() {
             cfg.insert_ego = false;
             cfg.max_run_s = measure_s;
             let t0 = Instant::now();
-            let mut sim = match Sim::new(&cfg, seed) {
+            let mut sim = match Sim::new(&cfg, &cfg.kind.map(), seed) {
                 Ok(s) => s,
                 Err(e) => {
                     eprintln!("{e}");

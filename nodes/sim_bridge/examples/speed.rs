@@ -17,7 +17,7 @@ fn main() {
     let mut cfg = ScenarioConfig::new(ScenarioKind::Merge, condition);
     cfg.insert_ego = false;
     cfg.max_run_s = seconds;
-    let Ok(mut sim) = Sim::new(&cfg, 1) else {
+    let Ok(mut sim) = Sim::new(&cfg, &cfg.kind.map(), 1) else {
         eprintln!("invalid default config");
         std::process::exit(2);
     };

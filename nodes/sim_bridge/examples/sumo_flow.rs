@@ -19,7 +19,7 @@ fn main() {
         cfg.warm_up_s = 60.0;
         cfg.max_run_s = secs;
         cfg.insert_ego = false;
-        let mut sim = match SumoSim::new(&cfg, seed, &SumoConfig::default()) {
+        let mut sim = match SumoSim::new(&cfg, &cfg.kind.map(), seed, &SumoConfig::default()) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("{e}");

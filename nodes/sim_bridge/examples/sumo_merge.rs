@@ -73,12 +73,18 @@ fn main() {
             let mut cfg = ScenarioConfig::new(ScenarioKind::Merge, condition);
             cfg.warm_up_s = 60.0;
             cfg.max_run_s = 60.0;
-            let result = open_backend(BackendKind::Sumo, &cfg, seed, &SumoConfig::default())
-                .map_err(|e| e.to_string())
-                .and_then(|mut sim| {
-                    let r = drive(sim.as_mut(), &cfg.ego.idm)?;
-                    Ok((r, sim.time() - sim.run_start_time(), sim.ego()))
-                });
+            let result = open_backend(
+                BackendKind::Sumo,
+                &cfg,
+                &cfg.kind.map(),
+                seed,
+                &SumoConfig::default(),
+            )
+            .map_err(|e| e.to_string())
+            .and_then(|mut sim| {
+                let r = drive(sim.as_mut(), &cfg.ego.idm)?;
+                Ok((r, sim.time() - sim.run_start_time(), sim.ego()))
+            });
             match result {
                 Ok(((o, merged), t, e)) => println!(
                     "{} seed {seed}: merged {merged}, {o:?} after {t:.1} s, AV x {:.0} m lane {:?}",

@@ -75,7 +75,7 @@ fn main() {
     let mut steps = 0u64;
     let mut vehicles = 0usize;
     {
-        let mut sim = match SumoSim::new(&cfg, seed, &sumo_cfg) {
+        let mut sim = match SumoSim::new(&cfg, &cfg.kind.map(), seed, &sumo_cfg) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("{e}");

@@ -7,11 +7,16 @@ const HEADER: &str = "\
 # m/s², rad); demands in veh/h. Generated from the Rust defaults, the one source:
 #   cargo run -p riskmerge_sim_bridge --example write_params > config/sim_bridge.param.yaml
 # (tests/params_file.rs checks this file equals them). Optional, absent here:
-# demand_veh_h_per_lane overrides the condition's demand (veh/h/lane).
+# demand_veh_h_per_lane overrides the condition's demand (veh/h/lane). The road itself (lanes,
+# lane width, merge lane, length, speed limit) is the map, config/map/<scenario>.param.yaml
+# (`map.*`, read by sim_bridge, perception and the controller).
 ";
 
 fn main() {
-    match riskmerge_params::to_param_yaml("sim_bridge", &riskmerge_sim_bridge::ScenarioConfig::default()) {
+    match riskmerge_params::to_param_yaml(
+        "sim_bridge",
+        &riskmerge_sim_bridge::ScenarioConfig::default(),
+    ) {
         Ok(text) => print!("{HEADER}{text}"),
         Err(e) => {
             eprintln!("{e}");

@@ -2,9 +2,10 @@
 //! The experiment runner and the sim_bridge node drive a `dyn TrafficBackend` opened by
 //! [`open_backend`]; which one is a [`BackendKind`] (parameter `backend`).
 
-use serde::{Deserialize, Serialize};
+use riskmerge_map::MapConfig;
 use thiserror::Error;
 
+pub use crate::config::BackendKind;
 use crate::config::ScenarioConfig;
 use crate::detector::DetectorReading;
 use crate::ego::{EgoMission, EgoState};
@@ -16,36 +17,6 @@ use crate::road::Road;
 use crate::sim::Sim;
 use crate::sumo::{SumoConfig, SumoError, SumoSim};
 use crate::vehicle::{VehicleId, VehicleSnapshot};
-
-/// Which traffic simulator runs the scenario.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum BackendKind {
-    /// The built-in simulator (default).
-    #[default]
-    Builtin,
-    /// Eclipse SUMO over TraCI.
-    Sumo,
-}
-
-impl BackendKind {
-    /// Parse `builtin` / `sumo` (the `backend` parameter, `--backend`).
-    pub fn parse(s: &str) -> Option<BackendKind> {
-        match s {
-            "builtin" | "built-in" => Some(BackendKind::Builtin),
-            "sumo" => Some(BackendKind::Sumo),
-            _ => None,
-        }
-    }
-
-    /// The name used on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            BackendKind::Builtin => "builtin",
-            BackendKind::Sumo => "sumo",
-        }
-    }
-}
 
 /// Why a backend could not start or step.
 #[derive(Debug, Error)]
@@ -175,16 +146,17 @@ impl TrafficBackend for SumoSim {
     delegate_queries!(SumoSim);
 }
 
-/// Open the scenario on `kind` (the built-in simulator ignores `sumo`).
+/// Open the scenario on `kind` and `map` (the built-in simulator ignores `sumo`).
 pub fn open_backend(
     kind: BackendKind,
     cfg: &ScenarioConfig,
+    map: &MapConfig,
     seed: u64,
     sumo: &SumoConfig,
 ) -> Result<Box<dyn TrafficBackend + Send>, BackendError> {
     Ok(match kind {
-        BackendKind::Builtin => Box::new(Sim::new(cfg, seed)?),
-        BackendKind::Sumo => Box::new(SumoSim::new(cfg, seed, sumo)?),
+        BackendKind::Builtin => Box::new(Sim::new(cfg, map, seed)?),
+        BackendKind::Sumo => Box::new(SumoSim::new(cfg, map, seed, sumo)?),
     })
 }
 
@@ -210,8 +182,9 @@ mod tests {
             warm_up_s: 2.0,
             ..ScenarioConfig::default()
         };
-        let mut direct = Sim::new(&cfg, 4).unwrap_or_else(|e| panic!("{e}"));
-        let mut dynb = open_backend(BackendKind::Builtin, &cfg, 4, &cfg.sumo)
+        let map = cfg.kind.map();
+        let mut direct = Sim::new(&cfg, &map, 4).unwrap_or_else(|e| panic!("{e}"));
+        let mut dynb = open_backend(BackendKind::Builtin, &cfg, &map, 4, &cfg.sumo)
             .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(dynb.kind(), BackendKind::Builtin);
         assert_eq!(dynb.process_id(), None);

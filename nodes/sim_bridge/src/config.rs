@@ -3,7 +3,10 @@
 
 use riskmerge_dynamics::bicycle::BicycleParams;
 use riskmerge_dynamics::idm::IdmParams;
+use riskmerge_map::MapConfig;
 use serde::{Deserialize, Serialize};
+
+use crate::sumo::config::SumoConfig;
 
 /// Which scenario to build.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -13,6 +16,47 @@ pub enum ScenarioKind {
     Merge,
     /// 2 km, three lanes; the AV starts behind a slower vehicle and targets the leftmost lane.
     LaneChange,
+}
+
+impl ScenarioKind {
+    /// The shipped map of this scenario (`config/map/merge.param.yaml`,
+    /// `config/map/lane_change.param.yaml`).
+    pub fn map(self) -> MapConfig {
+        match self {
+            ScenarioKind::Merge => MapConfig::merge(),
+            ScenarioKind::LaneChange => MapConfig::lane_change(),
+        }
+    }
+}
+
+/// Which traffic simulator runs the scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BackendKind {
+    /// The built-in simulator (default).
+    #[default]
+    Builtin,
+    /// Eclipse SUMO over TraCI.
+    Sumo,
+}
+
+impl BackendKind {
+    /// Parse `builtin` / `sumo` (the `backend` parameter, `--backend`).
+    pub fn parse(s: &str) -> Option<BackendKind> {
+        match s {
+            "builtin" | "built-in" => Some(BackendKind::Builtin),
+            "sumo" => Some(BackendKind::Sumo),
+            _ => None,
+        }
+    }
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            BackendKind::Builtin => "builtin",
+            BackendKind::Sumo => "sumo",
+        }
+    }
 }
 
 /// Traffic condition, which sets the freeway demand per lane (METHOD.md §10).
@@ -98,11 +142,9 @@ pub struct ScenarioConfig {
     pub dt: f64,
     /// Human lane-change / merge decisions are taken every this many seconds (a multiple of dt).
     pub decision_interval_s: f64,
-    /// Posted speed limit (m/s); human desired speeds are drawn relative to it.
-    pub speed_limit: f64,
     /// Insert the AV after the warm-up (false: traffic-only runs, e.g. flow checks).
     pub insert_ego: bool,
-    /// Road geometry.
+    /// Traffic detectors along the road.
     pub road: RoadConfig,
     /// Human driver parameter distributions.
     pub drivers: DriverConfig,
@@ -114,9 +156,9 @@ pub struct ScenarioConfig {
     pub ego: EgoConfig,
     /// Which traffic simulator runs the scenario (`builtin` or `sumo`; see
     /// [`crate::open_backend`]).
-    pub backend: crate::backend::BackendKind,
+    pub backend: BackendKind,
     /// How to run SUMO when `backend` is `sumo`.
-    pub sumo: crate::sumo::SumoConfig,
+    pub sumo: SumoConfig,
 }
 
 impl Default for ScenarioConfig {
@@ -131,15 +173,14 @@ impl Default for ScenarioConfig {
             max_run_s: 120.0,
             dt: 0.02,
             decision_interval_s: 0.2,
-            speed_limit: 105.0 / 3.6,
             insert_ego: true,
             road: RoadConfig::default(),
             drivers: DriverConfig::default(),
             inflow: InflowConfig::default(),
             yielding: YieldConfig::default(),
             ego: EgoConfig::default(),
-            backend: crate::backend::BackendKind::Builtin,
-            sumo: crate::sumo::SumoConfig::default(),
+            backend: BackendKind::Builtin,
+            sumo: SumoConfig::default(),
         }
     }
 }
@@ -161,12 +202,12 @@ impl ScenarioConfig {
     }
 }
 
-/// Road geometry of both scenarios (only the one matching `kind` is used).
+/// The traffic detectors of both scenarios (only the one matching `kind` is used). The road
+/// itself (lanes, widths, merge lane, length, speed limit) is the map
+/// (`riskmerge_map::MapConfig`, parameters `map.*`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RoadConfig {
-    /// Lane width (m).
-    pub lane_width: f64,
     /// Merge scenario.
     pub merge: MergeRoadConfig,
     /// Lane-change scenario.
@@ -176,25 +217,16 @@ pub struct RoadConfig {
 impl Default for RoadConfig {
     fn default() -> Self {
         RoadConfig {
-            lane_width: 3.7,
             merge: MergeRoadConfig::default(),
             lane_change: LaneChangeRoadConfig::default(),
         }
     }
 }
 
-/// Merge scenario geometry (x along the freeway from its upstream end).
+/// Merge scenario detectors (x along the freeway from its upstream end).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MergeRoadConfig {
-    /// Freeway length (m).
-    pub length: f64,
-    /// Where the on-ramp (lane 0, separated from lane 1 by the gore) begins (m).
-    pub ramp_start_x: f64,
-    /// Where the merge (acceleration) lane begins: lane changes 0 → 1 allowed from here (m).
-    pub merge_start_x: f64,
-    /// Merge lane length (m); its end is a hard end.
-    pub merge_length: f64,
     /// Detector positions (m).
     pub detectors_x: Vec<f64>,
 }
@@ -202,21 +234,15 @@ pub struct MergeRoadConfig {
 impl Default for MergeRoadConfig {
     fn default() -> Self {
         MergeRoadConfig {
-            length: 1400.0,
-            ramp_start_x: 450.0,
-            merge_start_x: 600.0,
-            merge_length: 125.0,
             detectors_x: vec![400.0, 1000.0],
         }
     }
 }
 
-/// Lane-change scenario geometry.
+/// Lane-change scenario detectors.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LaneChangeRoadConfig {
-    /// Freeway length (m).
-    pub length: f64,
     /// Detector positions (m).
     pub detectors_x: Vec<f64>,
 }
@@ -224,7 +250,6 @@ pub struct LaneChangeRoadConfig {
 impl Default for LaneChangeRoadConfig {
     fn default() -> Self {
         LaneChangeRoadConfig {
-            length: 2000.0,
             detectors_x: vec![300.0, 1500.0],
         }
     }

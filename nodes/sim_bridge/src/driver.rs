@@ -39,11 +39,12 @@ fn draw(rng: &mut ChaCha8Rng, s: &Spread) -> f64 {
 }
 
 impl Driver {
-    /// Draw a driver. The number of random draws is fixed, so the stream stays aligned.
-    pub fn sample(cfg: &ScenarioConfig, rng: &mut ChaCha8Rng) -> Driver {
+    /// Draw a driver on a road with `speed_limit` (m/s). The number of random draws is
+    /// fixed, so the stream stays aligned.
+    pub fn sample(cfg: &ScenarioConfig, speed_limit: f64, rng: &mut ChaCha8Rng) -> Driver {
         let d = &cfg.drivers;
         let idm = IdmParams {
-            v0: cfg.speed_limit * draw(rng, &d.v0_factor),
+            v0: speed_limit * draw(rng, &d.v0_factor),
             s0: draw(rng, &d.s0),
             time_headway: draw(rng, &d.time_headway),
             a_max: draw(rng, &d.a_max),
@@ -79,11 +80,14 @@ mod tests {
     #[test]
     fn draws_stay_in_bounds_and_vary() {
         let cfg = ScenarioConfig::default();
+        let speed_limit = 30.0;
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let drivers: Vec<Driver> = (0..500).map(|_| Driver::sample(&cfg, &mut rng)).collect();
+        let drivers: Vec<Driver> = (0..500)
+            .map(|_| Driver::sample(&cfg, speed_limit, &mut rng))
+            .collect();
         let d = &cfg.drivers;
         for dr in &drivers {
-            let f = dr.idm.v0 / cfg.speed_limit;
+            let f = dr.idm.v0 / speed_limit;
             assert!(f >= d.v0_factor.min - 1e-12 && f <= d.v0_factor.max + 1e-12);
             assert!(dr.idm.time_headway >= d.time_headway.min);
             assert!(dr.idm.time_headway <= d.time_headway.max);

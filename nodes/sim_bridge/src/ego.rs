@@ -70,7 +70,7 @@ impl Sim {
             ),
         };
         let slow = (self.cfg.kind == ScenarioKind::LaneChange).then(|| {
-            let mut d = Driver::sample(&self.cfg, &mut self.placement_rng);
+            let mut d = Driver::sample(&self.cfg, self.road.speed_limit, &mut self.placement_rng);
             d.idm.v0 = e.slow_vehicle_speed;
             d.keeps_lane = true;
             d.yields = false;

@@ -95,10 +95,10 @@ impl Source {
         }
     }
 
-    /// Generate the arrivals up to time `now`.
-    pub fn generate(&mut self, now: f64, cfg: &ScenarioConfig) {
+    /// Generate the arrivals up to time `now` on a road with `speed_limit` (m/s).
+    pub fn generate(&mut self, now: f64, cfg: &ScenarioConfig, speed_limit: f64) {
         while self.next_arrival <= now {
-            let driver = Driver::sample(cfg, &mut self.rng);
+            let driver = Driver::sample(cfg, speed_limit, &mut self.rng);
             self.queue.push_back(Pending {
                 arrival_time: self.next_arrival,
                 driver,
@@ -183,7 +183,7 @@ mod tests {
         let cfg = ScenarioConfig::default();
         let rng = ChaCha8Rng::seed_from_u64(3);
         let mut s = Source::new(1, 0.0, None, 2300.0, rng, &cfg, 0.0);
-        s.generate(36_000.0, &cfg);
+        s.generate(36_000.0, &cfg, 29.0);
         // 10 h at 2300 veh/h: 23000 arrivals, Poisson-like sd ≈ 150·(1 − h_min/mean).
         let n = s.stats(36_000.0).arrived as f64;
         assert!((n - 23_000.0).abs() < 400.0, "{n}");
@@ -200,7 +200,7 @@ mod tests {
         let cfg = ScenarioConfig::default();
         let rng = ChaCha8Rng::seed_from_u64(4);
         let mut s = Source::new(1, 0.0, None, 2300.0, rng, &cfg, 0.0);
-        s.generate(10.0, &cfg);
+        s.generate(10.0, &cfg, 29.0);
         let queued = s.stats(10.0).queued;
         assert!(queued > 0);
         // A stopped leader 3 m from the entry point: nobody fits.

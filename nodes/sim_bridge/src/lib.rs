@@ -17,6 +17,7 @@
 //! - [`TrafficBackend`]: the same interface over the built-in [`Sim`] and SUMO
 //!   ([`sumo::SumoSim`], the scenario on Eclipse SUMO over TraCI); [`open_backend`] picks
 //!   one by [`BackendKind`].
+//! - [`sensors`]: the AV's simulated sensors ([`SensorSuite`]) on the ground truth.
 #![warn(missing_docs)]
 
 pub mod backend;
@@ -36,6 +37,7 @@ mod outcome;
 mod params;
 mod queries;
 pub mod road;
+pub mod sensors;
 mod sim;
 pub mod sumo;
 #[cfg(test)]
@@ -44,9 +46,9 @@ mod validate;
 mod vehicle;
 mod world;
 
-pub use backend::{BackendError, BackendKind, TrafficBackend, open_backend};
+pub use backend::{BackendError, TrafficBackend, open_backend};
 pub use collision::Collision;
-pub use config::{Condition, ScenarioConfig, ScenarioKind, demand_veh_h_per_lane};
+pub use config::{BackendKind, Condition, ScenarioConfig, ScenarioKind, demand_veh_h_per_lane};
 pub use detector::DetectorReading;
 pub use ego::{EgoMission, EgoState};
 pub use error::ConfigError;
@@ -56,5 +58,6 @@ pub use outcome::{EgoCommand, StepOutcome};
 pub use params::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
 pub use queries::{LeaderLink, Neighbour};
 pub use road::{LaneGeometry, MergeGeometry, OffRoad, Road};
+pub use sensors::{SensorFrame, SensorSuite};
 pub use sim::Sim;
 pub use vehicle::{EGO_ID, Origin, VehicleId, VehicleSnapshot};

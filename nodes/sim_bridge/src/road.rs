@@ -14,9 +14,12 @@
 //! parallel to the freeway (only its last straight part matters to the merge).
 
 use riskmerge_dynamics::footprint::Footprint;
+use riskmerge_map::MapConfig;
+use riskmerge_params::Checker;
 use serde::{Deserialize, Serialize};
 
-use crate::config::{ScenarioConfig, ScenarioKind};
+use crate::config::ScenarioKind;
+use crate::error::ConfigError;
 
 /// Lane slots (lane 0 = merge lane, 1..=3 freeway).
 pub const NUM_LANES: usize = 4;
@@ -75,26 +78,70 @@ pub struct Road {
     pub lanes: Vec<LaneGeometry>,
     /// Merge area (merge scenario only).
     pub merge: Option<MergeGeometry>,
+    /// The map the road was built from.
+    pub map: MapConfig,
 }
 
 impl Road {
-    /// Build the road of `cfg.kind`.
-    pub fn new(cfg: &ScenarioConfig) -> Road {
-        let w = cfg.road.lane_width;
-        let (length, merge) = match cfg.kind {
-            ScenarioKind::Merge => {
-                let m = &cfg.road.merge;
-                (
-                    m.length,
-                    Some(MergeGeometry {
-                        ramp_start_x: m.ramp_start_x,
-                        merge_start_x: m.merge_start_x,
-                        merge_end_x: m.merge_start_x + m.merge_length,
-                    }),
-                )
-            }
-            ScenarioKind::LaneChange => (cfg.road.lane_change.length, None),
+    /// Build the road of a `kind` scenario on `map`. The simulator's layout is fixed —
+    /// freeway lanes 1..=[`LEFTMOST_LANE`], plus merge lane 0 exactly in the merge
+    /// scenario — so the map must have that layout; the error names the `map.*` key.
+    pub fn new(kind: ScenarioKind, map: &MapConfig) -> Result<Road, ConfigError> {
+        let mut check = Checker::new();
+        check.group(riskmerge_map::GROUP, |c| map.validate(c));
+        if let Some(v) = check.into_violations().into_iter().next() {
+            return Err(ConfigError::Invalid {
+                field: v.key,
+                reason: format!("{} is not allowed (allowed: {})", v.value, v.allowed),
+            });
+        }
+        let invalid = |key: &str, reason: String| ConfigError::Invalid {
+            field: format!("{}.{key}", riskmerge_map::GROUP),
+            reason,
         };
+        if map.highest_lane != LEFTMOST_LANE {
+            return Err(invalid(
+                "highest_lane",
+                format!(
+                    "{} is not the simulator's leftmost lane {LEFTMOST_LANE}",
+                    map.highest_lane
+                ),
+            ));
+        }
+        let area = map.merge_area();
+        match (kind, area) {
+            (ScenarioKind::Merge, None) => {
+                return Err(invalid(
+                    "merge_end_x_m",
+                    "not set: the merge scenario needs a map with a merge lane".into(),
+                ));
+            }
+            (ScenarioKind::LaneChange, Some(_)) => {
+                return Err(invalid(
+                    "merge_end_x_m",
+                    "set: the lane-change scenario needs a map without a merge lane".into(),
+                ));
+            }
+            _ => {}
+        }
+        let merge = area.map(|m| MergeGeometry {
+            ramp_start_x: m.ramp_start_x_m,
+            merge_start_x: m.merge_start_x_m,
+            merge_end_x: m.merge_end_x_m,
+        });
+        if let Some(m) = merge
+            && m.merge_end_x >= map.length_m
+        {
+            return Err(invalid(
+                "merge_end_x_m",
+                format!(
+                    "{} must lie before the road end length_m = {}",
+                    m.merge_end_x, map.length_m
+                ),
+            ));
+        }
+        let w = map.lane_width_m;
+        let length = map.length_m;
         let mut lanes = Vec::with_capacity(NUM_LANES);
         if let Some(m) = merge {
             lanes.push(LaneGeometry {
@@ -112,13 +159,23 @@ impl Road {
                 x_end: length,
             });
         }
-        Road {
-            kind: cfg.kind,
+        Ok(Road {
+            kind,
             lane_width: w,
             length,
-            speed_limit: cfg.speed_limit,
+            speed_limit: map.speed_limit_mps,
             lanes,
             merge,
+            map: map.clone(),
+        })
+    }
+
+    /// The road of a `kind` scenario on its shipped map ([`ScenarioKind::map`]).
+    pub fn shipped(kind: ScenarioKind) -> Road {
+        match Road::new(kind, &kind.map()) {
+            Ok(road) => road,
+            // The shipped maps are the simulator's layout (tested).
+            Err(e) => unreachable!("shipped map of {kind:?}: {e}"),
         }
     }
 
@@ -233,13 +290,9 @@ impl Road {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::Condition;
 
     fn merge_road() -> Road {
-        Road::new(&ScenarioConfig::new(
-            ScenarioKind::Merge,
-            Condition::Uncongested,
-        ))
+        Road::shipped(ScenarioKind::Merge)
     }
 
     fn car(cx: f64, cy: f64) -> Footprint {
@@ -265,10 +318,7 @@ mod tests {
         // A 2 m wide car centred 1 m left of lane 1's centre reaches 0.15 m into lane 2.
         assert_eq!(r.lanes_overlapped(3.7, 5.7, 0.1), Some((1, 2)));
         assert_eq!(r.lanes_overlapped(3.7, 5.7, 0.2), Some((1, 1)));
-        let lc = Road::new(&ScenarioConfig::new(
-            ScenarioKind::LaneChange,
-            Condition::NearCongested,
-        ));
+        let lc = Road::shipped(ScenarioKind::LaneChange);
         assert_eq!(lc.rightmost_lane(), 1);
         assert_eq!(lc.lanes.len(), 3);
         assert!((lc.length - 2000.0).abs() < 1e-12);

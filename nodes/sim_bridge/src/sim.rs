@@ -13,6 +13,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use riskmerge_dynamics::bicycle::BicycleState;
 use riskmerge_dynamics::idm::integrate;
+use riskmerge_map::MapConfig;
 
 use crate::collision::Sweep;
 use crate::config::{ScenarioConfig, ScenarioKind};
@@ -71,11 +72,12 @@ fn stream(seed: u64, s: u64) -> ChaCha8Rng {
 }
 
 impl Sim {
-    /// Build the scenario, run the traffic-only warm-up and insert the AV (if configured).
-    /// Same config and seed ⇒ the same run.
-    pub fn new(cfg: &ScenarioConfig, seed: u64) -> Result<Sim, ConfigError> {
+    /// Build the scenario on `map`, run the traffic-only warm-up and insert the AV (if
+    /// configured). Same config, map and seed ⇒ the same run.
+    pub fn new(cfg: &ScenarioConfig, map: &MapConfig, seed: u64) -> Result<Sim, ConfigError> {
         cfg.validate()?;
-        let road = Road::new(cfg);
+        let road = Road::new(cfg.kind, map)?;
+        cfg.validate_on(&road)?;
         let ratio = (cfg.decision_interval_s / cfg.dt).round();
         // Validated: ratio is a positive integer-valued float.
         let decision_every = ratio as u64;
@@ -306,7 +308,7 @@ impl Sim {
         let mut any = false;
         for s in 0..self.sources.len() {
             let (lane, entry_x) = (self.sources[s].lane, self.sources[s].entry_x);
-            self.sources[s].generate(self.time, &self.cfg);
+            self.sources[s].generate(self.time, &self.cfg, self.road.speed_limit);
             let leader = self.index.last(lane).map(|l| {
                 let v = &self.vehicles[l];
                 (v.rear() - entry_x, v.v)

@@ -60,7 +60,7 @@ pub(crate) fn ego(x: f64, y: f64, v: f64) -> Vehicle {
 /// Run `f` on a lane-change-scenario world made of `vs`.
 pub(crate) fn world_for<T>(vs: &[Vehicle], f: impl FnOnce(&World) -> T) -> T {
     let cfg = ScenarioConfig::new(ScenarioKind::LaneChange, Condition::NearCongested);
-    let road = Road::new(&cfg);
+    let road = Road::shipped(cfg.kind);
     let mut index = LaneIndex::default();
     index.rebuild(vs, &road, cfg.drivers.lane_overlap_min);
     let w = World {

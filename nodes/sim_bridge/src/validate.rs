@@ -2,6 +2,7 @@
 
 use crate::config::{ScenarioConfig, ScenarioKind, Spread};
 use crate::error::ConfigError;
+use crate::road::Road;
 
 /// Shorthand to build a range error.
 fn bad(field: &str, value: f64, expected: &str) -> ConfigError {
@@ -52,7 +53,8 @@ fn spread(field: &str, s: &Spread, lo: f64) -> Result<(), ConfigError> {
 }
 
 impl ScenarioConfig {
-    /// Check every field; the error names the first bad one.
+    /// Check every field that does not depend on the road (see [`Self::validate_on`]);
+    /// the error names the first bad one.
     pub fn validate(&self) -> Result<(), ConfigError> {
         positive("dt", self.dt)?;
         positive("decision_interval_s", self.decision_interval_s)?;
@@ -71,8 +73,6 @@ impl ScenarioConfig {
         }
         non_negative("warm_up_s", self.warm_up_s)?;
         positive("max_run_s", self.max_run_s)?;
-        positive("speed_limit", self.speed_limit)?;
-        self.validate_road()?;
         self.validate_drivers()?;
         let i = &self.inflow;
         non_negative("inflow.min_headway_s", i.min_headway_s)?;
@@ -96,41 +96,40 @@ impl ScenarioConfig {
         self.validate_ego()
     }
 
-    fn validate_road(&self) -> Result<(), ConfigError> {
-        positive("road.lane_width", self.road.lane_width)?;
-        let m = &self.road.merge;
-        positive("road.merge.length", m.length)?;
-        positive("road.merge.merge_length", m.merge_length)?;
-        if !(m.ramp_start_x.is_finite() && m.ramp_start_x >= 0.0) {
-            return Err(bad("road.merge.ramp_start_x", m.ramp_start_x, ">= 0"));
-        }
-        if !(m.merge_start_x.is_finite() && m.merge_start_x >= m.ramp_start_x) {
-            return Err(bad(
-                "road.merge.merge_start_x",
-                m.merge_start_x,
-                ">= ramp_start_x",
-            ));
-        }
-        if m.merge_start_x + m.merge_length >= m.length {
-            return Err(bad(
-                "road.merge.merge_length",
-                m.merge_length,
-                "merge_start_x + merge_length < length",
-            ));
-        }
-        positive("road.lane_change.length", self.road.lane_change.length)?;
-        let (dets, len, name) = match self.kind {
-            ScenarioKind::Merge => (&m.detectors_x, m.length, "road.merge.detectors_x"),
+    /// Check the fields that depend on the road (detectors on it, the AV's start
+    /// positions on their lanes); the error names the first bad one.
+    pub fn validate_on(&self, road: &Road) -> Result<(), ConfigError> {
+        let (dets, name) = match self.kind {
+            ScenarioKind::Merge => (&self.road.merge.detectors_x, "road.merge.detectors_x"),
             ScenarioKind::LaneChange => (
                 &self.road.lane_change.detectors_x,
-                self.road.lane_change.length,
                 "road.lane_change.detectors_x",
             ),
         };
         for (k, &x) in dets.iter().enumerate() {
-            if !(x.is_finite() && x > 0.0 && x < len) {
-                return Err(bad(&format!("{name}[{k}]"), x, "inside (0, road length)"));
+            if !(x.is_finite() && x > 0.0 && x < road.length) {
+                return Err(bad(&format!("{name}[{k}]"), x, "inside (0, map.length_m)"));
             }
+        }
+        let e = &self.ego;
+        let len = e.bicycle.length;
+        if let Some(m) = road.merge
+            && !(e.merge_start_x > m.ramp_start_x + len && e.merge_start_x < m.merge_end_x - len)
+        {
+            return Err(bad(
+                "ego.merge_start_x",
+                e.merge_start_x,
+                "on the merge lane (map.ramp_start_x_m + length, map.merge_end_x_m − length)",
+            ));
+        }
+        if self.kind == ScenarioKind::LaneChange
+            && !(e.lane_change_start_x > len && e.lane_change_start_x < road.length - 200.0)
+        {
+            return Err(bad(
+                "ego.lane_change_start_x",
+                e.lane_change_start_x,
+                "inside (length, map.length_m − 200)",
+            ));
         }
         Ok(())
     }
@@ -193,25 +192,7 @@ impl ScenarioConfig {
                 reason,
             });
         }
-        let m = &self.road.merge;
-        if !(e.merge_start_x > m.ramp_start_x + b.length
-            && e.merge_start_x < m.merge_start_x + m.merge_length - b.length)
-        {
-            return Err(bad(
-                "ego.merge_start_x",
-                e.merge_start_x,
-                "on the merge lane (ramp_start_x + length, merge end − length)",
-            ));
-        }
         non_negative("ego.merge_initial_speed", e.merge_initial_speed)?;
-        let lc_len = self.road.lane_change.length;
-        if !(e.lane_change_start_x > b.length && e.lane_change_start_x < lc_len - 200.0) {
-            return Err(bad(
-                "ego.lane_change_start_x",
-                e.lane_change_start_x,
-                "inside (length, road length − 200)",
-            ));
-        }
         if !(1..=2).contains(&e.lane_change_lane) {
             return Err(bad(
                 "ego.lane_change_lane",

@@ -51,7 +51,7 @@ fn same_seed_same_run_other_seed_differs() {
         steer: 0.0,
     };
     let trace = |seed: u64| -> Vec<Vec<VehicleSnapshot>> {
-        let mut sim = Sim::new(&c, seed).expect("valid config");
+        let mut sim = Sim::new(&c, &c.kind.map(), seed).expect("valid config");
         (0..150)
             .map(|_| {
                 sim.step(&cmd);
@@ -73,7 +73,7 @@ fn flow_uncongested_and_lane_change_match_demand() {
         (ScenarioKind::LaneChange, Condition::NearCongested, 1),
     ] {
         let c = cfg(kind, condition, 120.0, 600.0, false);
-        let mut sim = Sim::new(&c, 1).expect("valid config");
+        let mut sim = Sim::new(&c, &c.kind.map(), 1).expect("valid config");
         sim.reset_detectors();
         let o = run_traffic(&mut sim, |_| {});
         assert!(matches!(o, StepOutcome::TimeLimit { .. }), "{o:?}");
@@ -100,7 +100,7 @@ fn flow_near_congested_and_congested_merge() {
         (Condition::Congested, 0.85, 1.0),
     ] {
         let c = cfg(ScenarioKind::Merge, condition, 120.0, 480.0, false);
-        let mut sim = Sim::new(&c, 1).expect("valid config");
+        let mut sim = Sim::new(&c, &c.kind.map(), 1).expect("valid config");
         sim.reset_detectors();
         run_traffic(&mut sim, |_| {});
         let r = &sim.detector_counts()[0];
@@ -116,8 +116,9 @@ fn flow_near_congested_and_congested_merge() {
 #[test]
 fn ramp_vehicles_merge_record_gaps_and_never_pass_the_end() {
     let c = cfg(ScenarioKind::Merge, Condition::Congested, 0.0, 300.0, false);
-    let mut sim = Sim::new(&c, 5).expect("valid config");
+    let mut sim = Sim::new(&c, &c.kind.map(), 5).expect("valid config");
     let end = sim.road().merge_end_x().expect("merge road");
+    let start = sim.road().merge.expect("merge road").merge_start_x;
     let mut worst = f64::NEG_INFINITY;
     let mut all_finite = true;
     let o = run_traffic(&mut sim, |s| {
@@ -140,7 +141,7 @@ fn ramp_vehicles_merge_record_gaps_and_never_pass_the_end() {
     for g in gaps {
         assert!(g.lead_gap.is_none_or(|x| x >= gmin - 1e-9), "{g:?}");
         assert!(g.lag_gap.is_none_or(|x| x >= gmin - 1e-9), "{g:?}");
-        assert!(g.x >= c.road.merge.merge_start_x && g.x <= end);
+        assert!(g.x >= start && g.x <= end);
     }
     assert!(gaps.windows(2).all(|w| w[0].time <= w[1].time));
     assert!(
@@ -158,7 +159,7 @@ fn av_is_driven_by_its_command_and_followed_by_humans() {
         60.0,
         true,
     );
-    let mut sim = Sim::new(&c, 3).expect("valid config");
+    let mut sim = Sim::new(&c, &c.kind.map(), 3).expect("valid config");
     let m = sim.mission();
     assert_eq!((m.start_lane, m.target_lane), (2, 3));
     let slow = m.slow_vehicle.expect("slow vehicle");
@@ -189,7 +190,7 @@ fn av_is_driven_by_its_command_and_followed_by_humans() {
         }
     }
     // Full throttle, straight, into the slower vehicle: a collision with it ends the run.
-    let mut sim = Sim::new(&c, 3).expect("valid config");
+    let mut sim = Sim::new(&c, &c.kind.map(), 3).expect("valid config");
     let mut outcome = StepOutcome::Running;
     for _ in 0..2000 {
         outcome = sim.step(&EgoCommand {
@@ -222,7 +223,7 @@ fn av_that_never_merges_hits_the_lane_end() {
         60.0,
         true,
     );
-    let mut sim = Sim::new(&c, 2).expect("valid config");
+    let mut sim = Sim::new(&c, &c.kind.map(), 2).expect("valid config");
     assert_eq!(sim.ego().and_then(|e| e.lane), Some(0));
     let mut outcome = StepOutcome::Running;
     for _ in 0..3000 {
@@ -243,20 +244,20 @@ fn av_that_never_merges_hits_the_lane_end() {
 fn invalid_inputs_are_reported_not_panicked() {
     let mut c = ScenarioConfig::default();
     c.drivers.time_headway.sd = -1.0;
-    let err = Sim::new(&c, 0).expect_err("bad sd");
+    let err = Sim::new(&c, &c.kind.map(), 0).expect_err("bad sd");
     assert!(err.to_string().contains("drivers.time_headway.sd"), "{err}");
     let c = ScenarioConfig {
         decision_interval_s: 0.03,
         ..ScenarioConfig::default()
     };
     assert!(
-        Sim::new(&c, 0)
+        Sim::new(&c, &c.kind.map(), 0)
             .expect_err("not a multiple")
             .to_string()
             .contains("decision_interval_s")
     );
     let c = cfg(ScenarioKind::Merge, Condition::Uncongested, 5.0, 10.0, true);
-    let mut sim = Sim::new(&c, 0).expect("valid");
+    let mut sim = Sim::new(&c, &c.kind.map(), 0).expect("valid");
     let t = sim.time();
     let o = sim.step(&EgoCommand {
         accel: f64::NAN,
@@ -295,7 +296,7 @@ fn config_rejects_unknown_fields() {
 fn av_insertion_leaves_room_to_stop() {
     for condition in Condition::ALL {
         let c = cfg(ScenarioKind::Merge, condition, 120.0, 30.0, true);
-        let mut sim = Sim::new(&c, 9).expect("valid config");
+        let mut sim = Sim::new(&c, &c.kind.map(), 9).expect("valid config");
         let e = sim.ego().expect("ego");
         assert_eq!(e.lane, Some(0));
         assert!(e.speed <= c.ego.merge_initial_speed + 1e-12);
@@ -340,7 +341,7 @@ fn humans_around_an_av_that_keeps_its_lane_do_not_collide() {
         (ScenarioKind::Merge, Condition::Congested, 0),
     ] {
         let c = cfg(kind, condition, 120.0, 60.0, true);
-        let mut sim = Sim::new(&c, 4).expect("valid config");
+        let mut sim = Sim::new(&c, &c.kind.map(), 4).expect("valid config");
         let end = sim.road().merge_end_x();
         let o = loop {
             let cmd = idm_command(&sim, lane);

@@ -63,7 +63,7 @@ fn missing_binary_says_how_to_install() {
         sumo_binary: "/nonexistent/sumo".to_string(),
         ..SumoConfig::default()
     };
-    let e = SumoSim::new(&cfg, 1, &sumo).expect_err("no binary");
+    let e = SumoSim::new(&cfg, &cfg.kind.map(), 1, &sumo).expect_err("no binary");
     assert!(matches!(e, SumoError::BinaryNotFound { .. }), "{e}");
     let text = e.to_string();
     assert!(text.contains("pip install eclipse-sumo"), "{text}");
@@ -131,8 +131,14 @@ fn av_merges_over_sumo_traffic_without_collision() {
     let mut cfg = ScenarioConfig::new(ScenarioKind::Merge, Condition::NearCongested);
     cfg.warm_up_s = 60.0;
     cfg.max_run_s = 40.0;
-    let mut sim = open_backend(BackendKind::Sumo, &cfg, 7, &SumoConfig::default())
-        .unwrap_or_else(|e| panic!("{e}"));
+    let mut sim = open_backend(
+        BackendKind::Sumo,
+        &cfg,
+        &cfg.kind.map(),
+        7,
+        &SumoConfig::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(sim.kind(), BackendKind::Sumo);
     assert!((sim.time() - 60.0).abs() < 1e-9);
     let humans = sim.vehicles().iter().filter(|v| !v.is_av).count();
@@ -168,7 +174,8 @@ fn realised_flow_matches_demand() {
     cfg.warm_up_s = 60.0;
     cfg.max_run_s = 150.0;
     cfg.insert_ego = false;
-    let mut sim = SumoSim::new(&cfg, 3, &SumoConfig::default()).unwrap_or_else(|e| panic!("{e}"));
+    let mut sim = SumoSim::new(&cfg, &cfg.kind.map(), 3, &SumoConfig::default())
+        .unwrap_or_else(|e| panic!("{e}"));
     loop {
         let o = sim
             .step(&EgoCommand::default())
@@ -190,7 +197,8 @@ fn realised_flow_matches_demand() {
 fn no_sumo_left_after_drop_or_panic() {
     let mut cfg = ScenarioConfig::new(ScenarioKind::LaneChange, Condition::NearCongested);
     cfg.warm_up_s = 2.0;
-    let sim = SumoSim::new(&cfg, 1, &SumoConfig::default()).unwrap_or_else(|e| panic!("{e}"));
+    let sim = SumoSim::new(&cfg, &cfg.kind.map(), 1, &SumoConfig::default())
+        .unwrap_or_else(|e| panic!("{e}"));
     let pid = sim.sumo_pid();
     assert!(alive(pid));
     assert!(
@@ -203,7 +211,8 @@ fn no_sumo_left_after_drop_or_panic() {
     let pid = std::sync::Arc::new(std::sync::atomic::AtomicU32::new(0));
     let p2 = pid.clone();
     let r = std::panic::catch_unwind(move || {
-        let sim = SumoSim::new(&cfg, 1, &SumoConfig::default()).unwrap_or_else(|e| panic!("{e}"));
+        let sim = SumoSim::new(&cfg, &cfg.kind.map(), 1, &SumoConfig::default())
+            .unwrap_or_else(|e| panic!("{e}"));
         p2.store(sim.sumo_pid(), std::sync::atomic::Ordering::SeqCst);
         panic!("deliberate");
     });
@@ -223,7 +232,8 @@ fn abort_child() {
     }
     let mut cfg = ScenarioConfig::new(ScenarioKind::LaneChange, Condition::NearCongested);
     cfg.warm_up_s = 1.0;
-    let sim = SumoSim::new(&cfg, 1, &SumoConfig::default()).unwrap_or_else(|e| panic!("{e}"));
+    let sim = SumoSim::new(&cfg, &cfg.kind.map(), 1, &SumoConfig::default())
+        .unwrap_or_else(|e| panic!("{e}"));
     println!("SUMO_PID={}", sim.sumo_pid());
     std::process::abort();
 }

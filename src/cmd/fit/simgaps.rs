@@ -55,7 +55,8 @@ pub fn simulate(conditions: &[Condition], hours: f64, sample_s: f64, seed: u64) 
             let seg_seed = seed
                 .wrapping_mul(1000)
                 .wrapping_add(100 * ci as u64 + segment);
-            let mut sim = Sim::new(&cfg, seg_seed).map_err(|e| anyhow!("simulator config: {e}"))?;
+            let mut sim = Sim::new(&cfg, &cfg.kind.map(), seg_seed)
+                .map_err(|e| anyhow!("simulator config: {e}"))?;
             let start = sim.time();
             let every = (sample_s / cfg.dt).round().max(1.0) as u64;
             let mut k = 0u64;

@@ -86,7 +86,7 @@ impl SumoSim {
             }
             None => speed,
         };
-        let place = av_placement(&self.cfg);
+        let place = av_placement(&self.road);
         let sumo_lane = match self.cfg.kind {
             ScenarioKind::Merge => lane,
             ScenarioKind::LaneChange => lane - 1,

@@ -21,11 +21,13 @@ use std::time::Duration;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use riskmerge_map::MapConfig;
 
 use crate::collision::Sweep;
 use crate::config::{ScenarioConfig, ScenarioKind};
 use crate::detector::Detector;
 use crate::driver::Driver;
+use crate::error::ConfigError;
 use crate::index::LaneIndex;
 use crate::merging::AcceptedGap;
 use crate::outcome::{EgoCommand, StepOutcome};
@@ -132,9 +134,31 @@ fn origin_of(sumo_id: &str) -> Origin {
 
 impl SumoSim {
     /// Start `sumo` on the generated network of `cfg` (from `sumo.net_dir`), warm up and
-    /// insert the AV. Same config and seed ⇒ the same SUMO run.
-    pub fn new(cfg: &ScenarioConfig, seed: u64, sumo: &SumoConfig) -> Result<SumoSim, SumoError> {
+    /// insert the AV. The networks are generated from the shipped maps, so `map` must be
+    /// the shipped map of `cfg.kind`. Same config and seed ⇒ the same SUMO run.
+    pub fn new(
+        cfg: &ScenarioConfig,
+        map: &MapConfig,
+        seed: u64,
+        sumo: &SumoConfig,
+    ) -> Result<SumoSim, SumoError> {
         cfg.validate()?;
+        let road = Road::new(cfg.kind, map)?;
+        cfg.validate_on(&road)?;
+        if *map != cfg.kind.map() {
+            return Err(ConfigError::Invalid {
+                field: riskmerge_map::GROUP.to_owned(),
+                reason: format!(
+                    "the SUMO backend runs the networks generated for the shipped map \
+                     (config/map/{}.param.yaml); this map differs from it",
+                    match cfg.kind {
+                        ScenarioKind::Merge => "merge",
+                        ScenarioKind::LaneChange => "lane_change",
+                    }
+                ),
+            }
+            .into());
+        }
         sumo.validate()?;
         let binary = find_tool("sumo", sumo.sumo_path().as_deref())?;
         let dir = sumo.resolved_net_dir();
@@ -143,9 +167,10 @@ impl SumoSim {
             if !p.is_file() {
                 return Err(SumoError::NetworkFile {
                     path: p.clone(),
-                    reason: "missing: generate it with `cargo run -p riskmerge_sim_bridge --example \
+                    reason:
+                        "missing: generate it with `cargo run -p riskmerge_sim_bridge --example \
                              gen_sumo`"
-                        .to_string(),
+                            .to_string(),
                 });
             }
         }
@@ -182,10 +207,10 @@ impl SumoSim {
             ScenarioKind::Merge => &cfg.road.merge.detectors_x,
             ScenarioKind::LaneChange => &cfg.road.lane_change.detectors_x,
         };
-        let tag = Driver::sample(cfg, &mut ChaCha8Rng::seed_from_u64(seed));
+        let tag = Driver::sample(cfg, road.speed_limit, &mut ChaCha8Rng::seed_from_u64(seed));
         let mut sim = SumoSim {
             cfg: cfg.clone(),
-            road: Road::new(cfg),
+            road,
             traci,
             process,
             time: 0.0,

@@ -19,17 +19,14 @@ use riskmerge_experiment::controller::ControllerStage;
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
+use riskmerge_perception::OUTPUT_FRAME_ID;
+use riskmerge_ros::{RosTime, setup_node};
 use riskmerge_suite::boundary::check_surroundings;
 use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
 use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
-use riskmerge_suite::suite_params::{
-    ClockMode, SuiteParams, generated_defaults, load, load_embedded,
-};
+use riskmerge_suite::suite_params::{ClockMode, SuiteParams, generated_defaults, load};
 use riskmerge_suite::topics;
 use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_perception::OUTPUT_FRAME_ID;
-use riskmerge_ros::{RosTime, setup_node};
-use riskmerge_sim_bridge::ScenarioConfig;
 
 /// The planner state the controller uses when the planner is silent: keep the lane,
 /// decelerate comfortably.
@@ -68,12 +65,9 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
         (&text, "<ControllerConfig::default()>"),
     )?;
     let suite = loaded.suite.clone();
-    let sim_defaults = (
-        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
-        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
-    );
-    let sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
-    let mut stage = ControllerStage::new(&loaded.config, sim.road.lane_width)
+    // The shipped map of the scenario (reading `map.*` is the node runtime's wiring).
+    let lane_width = suite.scenario.map().lane_width_m;
+    let mut stage = ControllerStage::new(&loaded.config, lane_width)
         .map_err(|e| Fail(2, format!("controller configuration: {e}")))?;
     let node = &mut ns.node;
     let surroundings =

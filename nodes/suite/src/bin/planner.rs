@@ -18,6 +18,10 @@
 use std::time::{Duration, Instant};
 
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, MergeRisk, PlannerState, Surroundings};
+use riskmerge_planner::PlannerConfig;
+use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+use riskmerge_planner::stage::{PlannerStage, StageOutput};
+use riskmerge_ros::{RosPublisher, setup_node};
 use riskmerge_suite::boundary::{check_surroundings, unknown};
 use riskmerge_suite::gaps::calibration_for;
 use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
@@ -26,10 +30,6 @@ use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
 use riskmerge_suite::suite_params::{ClockMode, load};
 use riskmerge_suite::topics;
 use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_planner::PlannerConfig;
-use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
-use riskmerge_planner::stage::{PlannerStage, StageOutput};
-use riskmerge_ros::{RosPublisher, setup_node};
 
 struct Outputs {
     state: RosPublisher<PlannerState>,

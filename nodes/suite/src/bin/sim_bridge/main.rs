@@ -35,15 +35,6 @@ use riskmerge_experiment::{ExperimentConfig, PerceptionKind, RunSpec};
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::diagnostic_msgs::msg::DiagnosticArray;
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
-use riskmerge_suite::lockstep::stamp_ns;
-use riskmerge_suite::monitor::{RunMonitor, summary_json};
-use riskmerge_suite::runtime::Fail;
-use riskmerge_suite::suite_params::{
-    ClockMode, Loaded, SuiteParams, generated_defaults, load, load_embedded,
-};
-use riskmerge_suite::topics;
-use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_suite::watchdog::NodeWatch;
 use riskmerge_planner::PlannerConfig;
 use riskmerge_risk_assessment::RiskConfig;
 use riskmerge_risk_assessment::stage::sec_to_stamp;
@@ -53,6 +44,15 @@ use riskmerge_ros::{
 };
 use riskmerge_sensors::SensorsConfig;
 use riskmerge_sim_bridge::{EgoCommand, ScenarioConfig, StepOutcome, open_backend};
+use riskmerge_suite::lockstep::stamp_ns;
+use riskmerge_suite::monitor::{RunMonitor, summary_json};
+use riskmerge_suite::runtime::Fail;
+use riskmerge_suite::suite_params::{
+    ClockMode, Loaded, SuiteParams, generated_defaults, load, load_embedded,
+};
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::{Ticker, Woke, wait_two};
+use riskmerge_suite::watchdog::NodeWatch;
 
 /// Everything the node is configured with.
 struct Setup {
@@ -233,13 +233,20 @@ fn run(
     shutdown: &Shutdown,
 ) -> Result<serde_json::Value, Fail> {
     let suite = &setup.suite;
-    let mut sim = open_backend(setup.sim.backend, &setup.sim, suite.seed, &setup.sim.sumo)
-        .map_err(|e| {
-            Fail(
-                2,
-                format!("traffic backend `{}`: {e}", setup.sim.backend.name()),
-            )
-        })?;
+    let map = setup.sim.kind.map();
+    let mut sim = open_backend(
+        setup.sim.backend,
+        &setup.sim,
+        &map,
+        suite.seed,
+        &setup.sim.sumo,
+    )
+    .map_err(|e| {
+        Fail(
+            2,
+            format!("traffic backend `{}`: {e}", setup.sim.backend.name()),
+        )
+    })?;
     match sim.process_id() {
         Some(pid) => log::info!(
             "traffic backend {} (process {pid}), warmed up to t = {:.2} s",

@@ -9,13 +9,13 @@ use riskmerge_msgs::riskmerge_msgs::msg::{
 };
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_msgs::std_msgs::msg::Header;
+use riskmerge_risk_assessment::stage::sec_to_stamp;
+use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
+use riskmerge_sim_bridge::SensorSuite;
+use riskmerge_sim_bridge::TrafficBackend;
 use riskmerge_suite::runtime::Fail;
 use riskmerge_suite::suite_params::SuiteParams;
 use riskmerge_suite::topics;
-use riskmerge_risk_assessment::stage::sec_to_stamp;
-use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
-use riskmerge_sensors::SensorSuite;
-use riskmerge_sim_bridge::TrafficBackend;
 
 use crate::Setup;
 

@@ -5,6 +5,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use riskmerge_map::MapConfig;
 use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
 use riskmerge_msgs::radar_msgs::msg::{RadarTrack, RadarTracks};
@@ -14,12 +15,12 @@ use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs, Reason};
 use riskmerge_sensors::time::to_ros_time;
 
-mod common;
-use common::car;
+mod perception_scenes;
+use perception_scenes::car;
 
 /// The good inputs of `steps` simulation steps of a simple scene (AV in lane 1).
 fn good_inputs(steps: u32) -> Vec<(f64, PerceptionInputs)> {
-    common::inputs(steps, 11, |t| {
+    perception_scenes::inputs(steps, 11, |t| {
         vec![
             car(0, 100.0 + 25.0 * t, 3.7, 25.0),
             car(1, 130.0 + 24.0 * t, 3.7, 24.0),
@@ -166,8 +167,8 @@ fn inject(k: usize, t: f64, inp: &mut PerceptionInputs) -> Vec<Reason> {
 #[test]
 fn rejected_inputs_have_no_effect_and_are_counted() {
     let cfg = PerceptionConfig::default();
-    let mut clean = Perception::new(cfg.clone()).expect("valid");
-    let mut dirty = Perception::new(cfg).expect("valid");
+    let mut clean = Perception::new(cfg.clone(), MapConfig::merge()).expect("valid");
+    let mut dirty = Perception::new(cfg, MapConfig::merge()).expect("valid");
     let mut expected: Vec<Reason> = Vec::new();
     for (k, (t, inp)) in good_inputs(150).into_iter().enumerate() {
         let a = clean.step(&inp, t);
@@ -205,7 +206,7 @@ fn rejected_inputs_have_no_effect_and_are_counted() {
 
 #[test]
 fn bad_clock_returns_the_previous_output() {
-    let mut p = Perception::new(PerceptionConfig::default()).expect("valid");
+    let mut p = Perception::new(PerceptionConfig::default(), MapConfig::merge()).expect("valid");
     let inputs = good_inputs(50);
     let mut last = None;
     for (t, inp) in &inputs {
@@ -234,7 +235,7 @@ fn wild(rng: &mut ChaCha8Rng) -> f64 {
 #[test]
 fn random_garbage_never_yields_non_finite_output() {
     let mut rng = ChaCha8Rng::seed_from_u64(99);
-    let mut p = Perception::new(PerceptionConfig::default()).expect("valid");
+    let mut p = Perception::new(PerceptionConfig::default(), MapConfig::merge()).expect("valid");
     let frames = [
         "radar_front",
         "radar_rear",

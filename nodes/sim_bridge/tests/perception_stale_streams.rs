@@ -3,15 +3,16 @@
 //! sensor repeating its last message (same stamp) counts as silent, one or two lost
 //! messages do not, and the list clears as soon as the stream is back.
 
+use riskmerge_map::MapConfig;
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs, Reason};
 use riskmerge_sensors::SensorsConfig;
 
-mod common;
-use common::car;
+mod perception_scenes;
+use perception_scenes::car;
 
 /// The sensor messages of simulation steps `1..=steps` (0.02 s) of a simple scene.
 fn inputs(steps: u32) -> Vec<(f64, PerceptionInputs)> {
-    common::inputs(steps, 5, |t| {
+    perception_scenes::inputs(steps, 5, |t| {
         vec![
             car(0, 100.0 + 25.0 * t, 3.7, 25.0),
             car(1, 130.0 + 24.0 * t, 3.7, 24.0),
@@ -32,7 +33,7 @@ fn defaults_are_the_sensor_periods() {
 
 #[test]
 fn silent_gps_is_stale_after_three_periods_and_clears_when_back() {
-    let mut p = Perception::new(PerceptionConfig::default()).expect("valid");
+    let mut p = Perception::new(PerceptionConfig::default(), MapConfig::merge()).expect("valid");
     let mut last_gps = None;
     let mut stale_at = None;
     let mut cleared_at = None;
@@ -75,7 +76,7 @@ fn silent_gps_is_stale_after_three_periods_and_clears_when_back() {
 
 #[test]
 fn a_stuck_gps_repeating_its_last_fix_is_stale_and_counted() {
-    let mut p = Perception::new(PerceptionConfig::default()).expect("valid");
+    let mut p = Perception::new(PerceptionConfig::default(), MapConfig::merge()).expect("valid");
     let mut frozen = None;
     let mut stale = false;
     for (t, mut inp) in inputs(100) {
@@ -95,7 +96,7 @@ fn a_stuck_gps_repeating_its_last_fix_is_stale_and_counted() {
 
 #[test]
 fn one_or_two_lost_radar_scans_are_not_stale_three_are() {
-    let mut p = Perception::new(PerceptionConfig::default()).expect("valid");
+    let mut p = Perception::new(PerceptionConfig::default(), MapConfig::merge()).expect("valid");
     let mut front_scans = 0;
     let mut seen_stale = Vec::new();
     for (t, mut inp) in inputs(150) {
@@ -124,7 +125,7 @@ fn one_or_two_lost_radar_scans_are_not_stale_three_are() {
 
 #[test]
 fn streams_never_seen_are_stale() {
-    let mut p = Perception::new(PerceptionConfig::default()).expect("valid");
+    let mut p = Perception::new(PerceptionConfig::default(), MapConfig::merge()).expect("valid");
     let out = p.step(&PerceptionInputs::default(), 0.0);
     assert_eq!(out.stale_sensors.len(), 8, "{:?}", out.stale_sensors);
     assert_eq!(p.stale_streams(0.0), out.stale_sensors);

@@ -2,9 +2,10 @@
 //! shipped sensors.
 
 use riskmerge_perception::PerceptionInputs;
-use riskmerge_sensors::{SensorSuite, SensorsConfig};
+use riskmerge_sensors::SensorsConfig;
+use riskmerge_sim_bridge::SensorSuite;
 use riskmerge_sim_bridge::road::Road;
-use riskmerge_sim_bridge::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
+use riskmerge_sim_bridge::{Origin, ScenarioKind, VehicleSnapshot};
 
 /// A car `id` (0 = the AV) at (x, y), heading along the road at `speed`.
 pub fn car(id: u32, x: f64, y: f64, speed: f64) -> VehicleSnapshot {
@@ -31,10 +32,7 @@ pub fn inputs(
     seed: u64,
     scene: impl Fn(f64) -> Vec<VehicleSnapshot>,
 ) -> Vec<(f64, PerceptionInputs)> {
-    let road = Road::new(&ScenarioConfig::new(
-        ScenarioKind::Merge,
-        Condition::Uncongested,
-    ));
+    let road = Road::shipped(ScenarioKind::Merge);
     let mut s = SensorSuite::new(&SensorsConfig::default(), seed).expect("valid");
     (1..=steps)
         .map(|k| {

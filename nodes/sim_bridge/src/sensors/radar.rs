@@ -22,17 +22,18 @@
 //! target is then reported with probability `detection_probability`. Every target
 //! considered draws the same nine numbers (eight normals, one uniform), so the stream depends only on the scene.
 
+use crate::vehicle::VehicleSnapshot;
 use rand_chacha::ChaCha8Rng;
 use riskmerge_msgs::geometry_msgs::msg::{Point, Vector3};
 use riskmerge_msgs::radar_msgs::msg::{RadarTrack, RadarTracks};
 use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_msgs::unique_identifier_msgs::msg::UUID;
-use riskmerge_sim_bridge::VehicleSnapshot;
 
-use crate::config::RadarConfig;
-use crate::frames::rotate;
-use crate::noise::{chance, gauss};
-use crate::time::{Schedule, to_ros_time};
+use crate::sensors::noise::{chance, gauss};
+use crate::sensors::schedule::Schedule;
+use riskmerge_sensors::config::RadarConfig;
+use riskmerge_sensors::frames::rotate;
+use riskmerge_sensors::time::to_ros_time;
 
 /// The uuid a radar gives target `id`.
 pub fn track_uuid(radar_index: u8, id: u32) -> UUID {

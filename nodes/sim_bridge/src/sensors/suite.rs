@@ -1,46 +1,17 @@
 //! All sensors of the AV together: one call per simulation step.
 
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
-use riskmerge_msgs::radar_msgs::msg::RadarTracks;
+use crate::road::Road;
+use crate::vehicle::VehicleSnapshot;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
-use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
-use riskmerge_sim_bridge::VehicleSnapshot;
-use riskmerge_sim_bridge::road::Road;
-use serde::{Deserialize, Serialize};
+use riskmerge_sensors::SensorFrame;
 
-use crate::camera::Camera;
-use crate::config::SensorsConfig;
-use crate::error::{ConfigError, first_violation};
-use crate::gps::Gps;
-use crate::noise::{rng_stream, stream};
-use crate::odometry::Odometry;
-use crate::radar::Radar;
-
-/// The messages published at one simulation step (each only when due).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct SensorFrame {
-    /// Left camera (`/sensors/camera_left/lane_marking`).
-    pub camera_left: Option<LaneMarking>,
-    /// Right camera.
-    pub camera_right: Option<LaneMarking>,
-    /// Radars due at this step, in the order front, rear, left, right.
-    pub radars: Vec<RadarTracks>,
-    /// GPS fix.
-    pub gps: Option<NavSatFix>,
-    /// Wheel odometry.
-    pub odometry: Option<TwistStamped>,
-}
-
-impl SensorFrame {
-    /// Whether nothing was published.
-    pub fn is_empty(&self) -> bool {
-        self.camera_left.is_none()
-            && self.camera_right.is_none()
-            && self.radars.is_empty()
-            && self.gps.is_none()
-            && self.odometry.is_none()
-    }
-}
+use crate::sensors::camera::Camera;
+use crate::sensors::gps::Gps;
+use crate::sensors::noise::{rng_stream, stream};
+use crate::sensors::odometry::Odometry;
+use crate::sensors::radar::Radar;
+use riskmerge_sensors::config::SensorsConfig;
+use riskmerge_sensors::{ConfigError, first_violation};
 
 /// The AV's sensors.
 #[derive(Debug, Clone)]
@@ -54,7 +25,7 @@ pub struct SensorSuite {
 
 impl SensorSuite {
     /// Sensors of `cfg` with noise from `noise_seed` (one ChaCha8 stream per sensor; see
-    /// [`crate::noise::stream`]). Independent of the simulator's seed.
+    /// [`crate::sensors::noise::stream`]). Independent of the simulator's seed.
     pub fn new(cfg: &SensorsConfig, noise_seed: u64) -> Result<SensorSuite, ConfigError> {
         first_violation(cfg)?;
         let r = |id| rng_stream(noise_seed, id);

@@ -8,7 +8,8 @@
 
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
-use riskmerge_sensors::{SensorSuite, SensorsConfig};
+use riskmerge_sensors::SensorsConfig;
+use riskmerge_sim_bridge::SensorSuite;
 use riskmerge_sim_bridge::{
     Condition, EgoCommand, ScenarioConfig, ScenarioKind, Sim, StepOutcome, VehicleSnapshot,
 };
@@ -151,7 +152,7 @@ fn run(setup: &Setup, cmd: impl Fn(f64) -> EgoCommand) -> Run {
     cfg.warm_up_s = setup.warm_up_s;
     cfg.max_run_s = seconds + 5.0;
     cfg.demand_veh_h_per_lane = setup.demand;
-    let mut sim = Sim::new(&cfg, seed).expect("valid scenario");
+    let mut sim = Sim::new(&cfg, &cfg.kind.map(), seed).expect("valid scenario");
     // With occlusion off, role agreement is judged against every vehicle in reach (an
     // occluded vehicle cannot be seen; the occlusion model has its own test).
     let mut scfg = SensorsConfig::default();
@@ -165,12 +166,7 @@ fn run(setup: &Setup, cmd: impl Fn(f64) -> EgoCommand) -> Run {
         r.dropout_probability = setup.radar_dropout;
     }
     let mut sensors = SensorSuite::new(&scfg, seed + 1000).expect("valid");
-    let mut pcfg = PerceptionConfig::default();
-    if kind == ScenarioKind::LaneChange {
-        pcfg.map.lowest_lane = 1;
-        pcfg.map.merge_end_x_m = None;
-    }
-    let mut perception = Perception::new(pcfg).expect("valid");
+    let mut perception = Perception::new(PerceptionConfig::default(), kind.map()).expect("valid");
     let target = sim.mission().target_lane;
     let start = sim.time();
     let mut r = Run {

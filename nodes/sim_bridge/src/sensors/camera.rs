@@ -1,7 +1,7 @@
 //! Side-looking lane-marking cameras.
 //!
 //! Each camera reports the nearest painted marking on its side of the AV's centre (see
-//! [`crate::markings`]): the left camera the first marking with `y > y_AV`, the right one
+//! [`crate::sensors::markings`]): the left camera the first marking with `y > y_AV`, the right one
 //! the first with `y < y_AV`. Geometry, for an AV at heading ψ relative to the road:
 //! - `lateral_offset_m`: distance from the AV origin to the marking **along the AV's y
 //!   axis**, `(y_marking − y_AV) / cos ψ` (positive left), plus noise;
@@ -16,16 +16,17 @@
 //! is drawn first. Every due message draws the same four numbers (dropout, miss, two
 //! normals) so the stream stays aligned.
 
+use crate::road::Road;
+use crate::vehicle::VehicleSnapshot;
 use rand_chacha::ChaCha8Rng;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim_bridge::VehicleSnapshot;
-use riskmerge_sim_bridge::road::Road;
 
-use crate::config::CameraConfig;
-use crate::markings::markings_at;
-use crate::noise::{chance, gauss};
-use crate::time::{Schedule, to_ros_time};
+use crate::sensors::markings::markings_at;
+use crate::sensors::noise::{chance, gauss};
+use crate::sensors::schedule::Schedule;
+use riskmerge_sensors::config::CameraConfig;
+use riskmerge_sensors::time::to_ros_time;
 
 /// One camera.
 #[derive(Debug, Clone)]

@@ -2,14 +2,15 @@
 //! AV's speed along its heading, `angular.z` its yaw rate (heading change since the
 //! previous simulation step divided by the step), each with white Gaussian noise.
 
+use crate::vehicle::VehicleSnapshot;
 use rand_chacha::ChaCha8Rng;
 use riskmerge_msgs::geometry_msgs::msg::{Twist, TwistStamped, Vector3};
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim_bridge::VehicleSnapshot;
 
-use crate::config::OdometryConfig;
-use crate::noise::{chance, gauss};
-use crate::time::{Schedule, to_ros_time};
+use crate::sensors::noise::{chance, gauss};
+use crate::sensors::schedule::Schedule;
+use riskmerge_sensors::config::OdometryConfig;
+use riskmerge_sensors::time::to_ros_time;
 
 /// Wheel odometry.
 #[derive(Debug, Clone)]

@@ -3,9 +3,10 @@
 
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
-use riskmerge_sensors::{SensorSuite, SensorsConfig};
+use riskmerge_sensors::SensorsConfig;
+use riskmerge_sim_bridge::SensorSuite;
 use riskmerge_sim_bridge::road::Road;
-use riskmerge_sim_bridge::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
+use riskmerge_sim_bridge::{Origin, ScenarioKind, VehicleSnapshot};
 
 fn car(id: u32, x: f64, y: f64, speed: f64) -> VehicleSnapshot {
     VehicleSnapshot {
@@ -25,10 +26,7 @@ fn car(id: u32, x: f64, y: f64, speed: f64) -> VehicleSnapshot {
 }
 
 fn road() -> Road {
-    Road::new(&ScenarioConfig::new(
-        ScenarioKind::Merge,
-        Condition::Uncongested,
-    ))
+    Road::shipped(ScenarioKind::Merge)
 }
 
 /// Every sensor noiseless, always detecting, no dropout, no occlusion.

@@ -6,8 +6,8 @@
 //! side only is a road edge, **solid**. So where the merge lane does not exist (upstream of
 //! the ramp, downstream of its end), lane 1's right marking is the road edge.
 
+use crate::road::{LEFTMOST_LANE, Road};
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
-use riskmerge_sim_bridge::road::{LEFTMOST_LANE, Road};
 
 /// One marking line `y = y_m` (road frame) and its `LaneMarking` type constant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,14 +50,11 @@ pub fn markings_at(road: &Road, x: f64) -> Vec<Marking> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use riskmerge_sim_bridge::{Condition, ScenarioConfig, ScenarioKind};
+    use crate::config::ScenarioKind;
 
     #[test]
     fn merge_road_markings() {
-        let road = Road::new(&ScenarioConfig::new(
-            ScenarioKind::Merge,
-            Condition::Uncongested,
-        ));
+        let road = Road::shipped(ScenarioKind::Merge);
         let ys = |x| -> Vec<(f64, u8)> {
             markings_at(&road, x)
                 .iter()

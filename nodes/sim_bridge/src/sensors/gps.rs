@@ -7,15 +7,16 @@
 //! noise, `diag(σh², σh², σv²)` in ENU, type `COVARIANCE_TYPE_DIAGONAL_KNOWN`; status
 //! `STATUS_FIX`, service `SERVICE_GPS`.
 
+use crate::vehicle::VehicleSnapshot;
 use rand_chacha::ChaCha8Rng;
 use riskmerge_msgs::sensor_msgs::msg::{NavSatFix, NavSatStatus};
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_sim_bridge::VehicleSnapshot;
 
-use crate::config::GpsConfig;
-use crate::geodetic::LocalFrame;
-use crate::noise::{chance, gauss};
-use crate::time::{Schedule, to_ros_time};
+use crate::sensors::noise::{chance, gauss};
+use crate::sensors::schedule::Schedule;
+use riskmerge_sensors::config::GpsConfig;
+use riskmerge_sensors::geodetic::LocalFrame;
+use riskmerge_sensors::time::to_ros_time;
 
 /// The GPS receiver.
 #[derive(Debug, Clone)]

@@ -2,9 +2,10 @@
 //! determinism per seed and per sensor stream.
 
 use riskmerge_sensors::geodetic::{WGS84_A, WGS84_F};
-use riskmerge_sensors::{GeoOrigin, LocalFrame, SensorFrame, SensorSuite, SensorsConfig};
+use riskmerge_sensors::{GeoOrigin, LocalFrame, SensorsConfig};
 use riskmerge_sim_bridge::road::Road;
-use riskmerge_sim_bridge::{Condition, Origin, ScenarioConfig, ScenarioKind, VehicleSnapshot};
+use riskmerge_sim_bridge::{Origin, ScenarioKind, VehicleSnapshot};
+use riskmerge_sim_bridge::{SensorFrame, SensorSuite};
 
 /// Textbook geodetic → ECEF, restated here (not the crate's code).
 fn ecef(lat_deg: f64, lon_deg: f64, h: f64) -> [f64; 3] {
@@ -140,10 +141,7 @@ fn other(id: u32, x: f64, y: f64) -> VehicleSnapshot {
 
 /// One second of 0.02 s steps with traffic moving along.
 fn run(cfg: &SensorsConfig, seed: u64, seconds: f64) -> Vec<SensorFrame> {
-    let road = Road::new(&ScenarioConfig::new(
-        ScenarioKind::Merge,
-        Condition::Uncongested,
-    ));
+    let road = Road::shipped(ScenarioKind::Merge);
     let mut s = SensorSuite::new(cfg, seed).expect("valid");
     let steps = (seconds / 0.02).round() as u32;
     (0..steps)
