@@ -56,12 +56,28 @@ pub struct EgoMission {
     pub slow_vehicle: Option<VehicleId>,
 }
 
-impl Sim {
-    /// Place the AV (and, for the lane change, the slower vehicle).
-    pub(crate) fn insert_ego(&mut self) {
-        let e = self.cfg.ego.clone();
+/// Where and how the AV is inserted — the rules above, shared by both backends.
+#[derive(Debug, Clone)]
+pub(crate) struct EgoPlacement {
+    /// The AV's lane.
+    pub lane: u8,
+    /// The AV's entry in the vehicle list (at the configured speed; see
+    /// [`EgoPlacement::start_speed`]).
+    pub vehicle: Vehicle,
+    /// Centre x of the slower vehicle (lane change).
+    pub slow_x: Option<f64>,
+    /// Clearing window along x in the AV's lane.
+    lo: f64,
+    hi: f64,
+}
+
+impl EgoPlacement {
+    /// The AV's placement on `road`; `slow_length` is the length of the slower vehicle
+    /// (lane change only).
+    pub fn new(cfg: &ScenarioConfig, road: &Road, slow_length: Option<f64>) -> EgoPlacement {
+        let e = &cfg.ego;
         let len = e.bicycle.length;
-        let (lane, x, speed) = match self.cfg.kind {
+        let (lane, x, speed) = match cfg.kind {
             ScenarioKind::Merge => (0, e.merge_start_x, e.merge_initial_speed),
             ScenarioKind::LaneChange => (
                 e.lane_change_lane,
@@ -69,27 +85,16 @@ impl Sim {
                 e.slow_vehicle_speed,
             ),
         };
-        let slow = (self.cfg.kind == ScenarioKind::LaneChange).then(|| {
-            let mut d = Driver::sample(&self.cfg, self.road.speed_limit, &mut self.placement_rng);
-            d.idm.v0 = e.slow_vehicle_speed;
-            d.keeps_lane = true;
-            d.yields = false;
-            let xs = x + len / 2.0 + e.slow_vehicle_gap + d.length / 2.0;
-            (d, xs)
-        });
+        let slow = slow_length
+            .filter(|_| cfg.kind == ScenarioKind::LaneChange)
+            .map(|l| (x + len / 2.0 + e.slow_vehicle_gap + l / 2.0, l));
         let lo = x - len / 2.0 - e.clear_behind;
-        let hi = match &slow {
-            Some((d, xs)) => xs + d.length / 2.0 + e.clear_ahead,
+        let hi = match slow {
+            Some((xs, l)) => xs + l / 2.0 + e.clear_ahead,
             None => x + len / 2.0 + e.clear_ahead,
         };
-        let y = self.road.center_y(lane);
-        let state = BicycleState {
-            x,
-            y,
-            psi: 0.0,
-            v: speed,
-        };
-        let ego = Vehicle {
+        let y = road.center_y(lane);
+        let vehicle = Vehicle {
             id: EGO_ID,
             control: Control::Ego,
             origin: Origin::Placed,
@@ -105,44 +110,102 @@ impl Sim {
             last_lane_change_end: f64::NEG_INFINITY,
             zone_entry: None,
         };
-        let ego_fp = ego.footprint();
+        EgoPlacement {
+            lane,
+            vehicle,
+            slow_x: slow.map(|(xs, _)| xs),
+            lo,
+            hi,
+        }
+    }
+
+    /// Whether `v` (in the AV's lane: `in_lane`) must make room: inside the clearing
+    /// window of the AV's lane, or touching the AV's footprint.
+    pub fn must_clear(&self, v: &Vehicle, in_lane: bool) -> bool {
+        let (hx, _) = v.half_extents();
+        let in_window = in_lane && v.x + hx > self.lo && v.x - hx < self.hi;
+        in_window || v.footprint().overlaps(&self.vehicle.footprint())
+    }
+
+    /// The AV's initial speed behind the nearest remaining vehicle ahead in its lane
+    /// (`ahead`, if any): no faster than it can stop behind it at its IDM comfortable
+    /// deceleration.
+    pub fn start_speed(&self, cfg: &ScenarioConfig, ahead: Option<&Vehicle>) -> f64 {
+        let (x, len, speed) = (self.vehicle.x, self.vehicle.length, self.vehicle.v);
+        match ahead.map(|v| (v.rear() - (x + len / 2.0), v.v)) {
+            Some((gap, v_lead)) => {
+                let room = (gap - cfg.ego.idm.s0).max(0.0);
+                speed.min(v_lead + (2.0 * cfg.ego.idm.b_comf * room).sqrt())
+            }
+            None => speed,
+        }
+    }
+
+    /// The AV's bicycle state at `speed`.
+    pub fn state(&self, speed: f64) -> BicycleState {
+        BicycleState {
+            x: self.vehicle.x,
+            y: self.vehicle.y,
+            psi: 0.0,
+            v: speed,
+        }
+    }
+}
+
+/// The nearest vehicle ahead of `x` among `candidates` (by centre x).
+pub(crate) fn nearest_ahead<'a>(
+    candidates: impl Iterator<Item = &'a Vehicle>,
+    x: f64,
+) -> Option<&'a Vehicle> {
+    candidates
+        .filter(|v| v.x > x)
+        .min_by(|a, b| a.x.total_cmp(&b.x))
+}
+
+impl Sim {
+    /// Place the AV (and, for the lane change, the slower vehicle).
+    pub(crate) fn insert_ego(&mut self) {
+        let e = self.cfg.ego.clone();
+        let slow = (self.cfg.kind == ScenarioKind::LaneChange).then(|| {
+            let mut d = Driver::sample(&self.cfg, self.road.speed_limit, &mut self.placement_rng);
+            d.idm.v0 = e.slow_vehicle_speed;
+            d.keeps_lane = true;
+            d.yields = false;
+            d
+        });
+        let place = EgoPlacement::new(&self.cfg, &self.road, slow.as_ref().map(|d| d.length));
+        let lane = place.lane;
         let keep: Vec<bool> = self
             .vehicles
             .iter()
             .enumerate()
-            .map(|(slot, v)| {
-                let (hx, _) = v.half_extents();
-                let in_window = self.index.is_in(slot, lane) && v.x + hx > lo && v.x - hx < hi;
-                !(in_window || v.footprint().overlaps(&ego_fp))
-            })
+            .map(|(slot, v)| !place.must_clear(v, self.index.is_in(slot, lane)))
             .collect();
         // Arriving behind a queue (e.g. a congested ramp), the AV starts no faster than it
         // can stop behind the nearest remaining vehicle ahead at its comfortable braking.
-        let ahead = self
-            .vehicles
-            .iter()
-            .enumerate()
-            .filter(|&(slot, v)| keep[slot] && self.index.is_in(slot, lane) && v.x > x)
-            .min_by(|a, b| a.1.x.total_cmp(&b.1.x))
-            .map(|(_, v)| (v.rear() - (x + len / 2.0), v.v));
-        let speed = match ahead {
-            Some((gap, v_lead)) => {
-                let room = (gap - e.idm.s0).max(0.0);
-                speed.min(v_lead + (2.0 * e.idm.b_comf * room).sqrt())
-            }
-            None => speed,
+        let ahead = nearest_ahead(
+            self.vehicles
+                .iter()
+                .enumerate()
+                .filter(|&(slot, _)| keep[slot] && self.index.is_in(slot, lane))
+                .map(|(_, v)| v),
+            place.vehicle.x,
+        );
+        let speed = place.start_speed(&self.cfg, ahead);
+        let state = place.state(speed);
+        let ego = Vehicle {
+            v: speed,
+            ..place.vehicle.clone()
         };
-        let state = BicycleState { v: speed, ..state };
-        let ego = Vehicle { v: speed, ..ego };
+        let y = ego.y;
         let mut it = keep.iter();
         self.vehicles.retain(|_| it.next().copied().unwrap_or(true));
         self.vehicles.push(ego);
-        if let Some((d, xs)) = slow {
+        if let (Some(d), Some(xs)) = (slow, place.slow_x) {
             let id = self.next_id;
             self.next_id += 1;
             self.vehicles.push(Vehicle {
                 id,
-                control: Control::Human(d),
                 origin: Origin::Placed,
                 x: xs,
                 y,
@@ -155,6 +218,7 @@ impl Sim {
                 lane_change: None,
                 last_lane_change_end: f64::NEG_INFINITY,
                 zone_entry: None,
+                control: Control::Human(d),
             });
             self.slow_vehicle = Some(id);
         }

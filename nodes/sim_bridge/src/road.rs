@@ -358,4 +358,54 @@ mod tests {
         assert_eq!(r.off_road(&car(900.0, 12.0)), Some(OffRoad::LeftEdge));
         assert_eq!(r.off_road(&car(650.0, -1.0)), Some(OffRoad::RightEdge));
     }
+
+    #[test]
+    fn the_road_is_built_from_the_map() {
+        let map = MapConfig {
+            lane_width_m: 3.5,
+            length_m: 1600.0,
+            merge_start_x_m: Some(620.0),
+            merge_end_x_m: Some(800.0),
+            speed_limit_mps: 25.0,
+            ..MapConfig::merge()
+        };
+        let r = Road::new(ScenarioKind::Merge, &map).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(r.center_y(2), 7.0);
+        assert_eq!((r.length, r.speed_limit), (1600.0, 25.0));
+        assert_eq!(r.merge_end_x(), Some(800.0));
+        assert!(!r.lane_change_allowed(0, 1, 610.0));
+        assert!(r.lane_change_allowed(0, 1, 790.0));
+        assert_eq!(r.lane(3).map(|l| l.x_end), Some(1600.0));
+    }
+
+    #[test]
+    fn a_map_that_does_not_fit_the_scenario_is_an_error_naming_the_key() {
+        let field = |kind, map: &MapConfig| match Road::new(kind, map) {
+            Err(ConfigError::Invalid { field, .. }) => field,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            field(ScenarioKind::LaneChange, &MapConfig::merge()),
+            "map.merge_end_x_m"
+        );
+        assert_eq!(
+            field(ScenarioKind::Merge, &MapConfig::lane_change()),
+            "map.merge_end_x_m"
+        );
+        let four = MapConfig {
+            highest_lane: 4,
+            ..MapConfig::merge()
+        };
+        assert_eq!(field(ScenarioKind::Merge, &four), "map.highest_lane");
+        let at_end = MapConfig {
+            merge_end_x_m: Some(1400.0),
+            ..MapConfig::merge()
+        };
+        assert_eq!(field(ScenarioKind::Merge, &at_end), "map.merge_end_x_m");
+        let narrow = MapConfig {
+            lane_width_m: 0.5,
+            ..MapConfig::merge()
+        };
+        assert_eq!(field(ScenarioKind::Merge, &narrow), "map.lane_width_m");
+    }
 }

@@ -25,7 +25,7 @@ use crate::lateral;
 use crate::longitudinal::human_accel;
 use crate::merging::{self, AcceptedGap};
 use crate::mobil;
-use crate::outcome::{EgoCommand, StepOutcome};
+use crate::outcome::{EgoCommand, RunEnd, StepOutcome, run_end};
 use crate::road::{LEFTMOST_LANE, MERGE_TARGET_LANE, Road};
 use crate::vehicle::{Control, LaneChange, Origin, Vehicle, VehicleId};
 use crate::world::World;
@@ -350,24 +350,14 @@ impl Sim {
     }
 
     fn check_end(&mut self) -> StepOutcome {
-        if let Some(c) = self.sweep.first_collision(&self.vehicles, self.time) {
-            return StepOutcome::Collision(c);
-        }
-        if let Some(ego) = self.ego {
-            let v = self.vehicles.iter().find(|v| v.is_ego());
-            if let Some(reason) = v.and_then(|v| self.road.off_road(&v.footprint())) {
-                return StepOutcome::EgoOffRoad {
-                    time: self.time,
-                    reason,
-                };
-            }
-            if ego.state.x >= self.road.length - self.cfg.ego.finish_before_end {
-                return StepOutcome::EgoFinished { time: self.time };
-            }
-        }
-        if self.warmed_up && self.time - self.run_start >= self.cfg.max_run_s - 1e-9 {
-            return StepOutcome::TimeLimit { time: self.time };
-        }
-        StepOutcome::Running
+        run_end(RunEnd {
+            sweep: &mut self.sweep,
+            vehicles: &self.vehicles,
+            road: &self.road,
+            cfg: &self.cfg,
+            ego_x: self.ego.map(|e| e.state.x),
+            time: self.time,
+            run_start: self.warmed_up.then_some(self.run_start),
+        })
     }
 }

@@ -5,62 +5,30 @@
 //! capped behind a queue, and the run ends on a footprint collision, the AV off the road,
 //! at the finish, or at the time limit.
 
-use riskmerge_dynamics::bicycle::BicycleState;
-
 use crate::config::ScenarioKind;
-use crate::outcome::StepOutcome;
+use crate::ego::{EgoPlacement, nearest_ahead};
+use crate::outcome::{RunEnd, StepOutcome, run_end};
 use crate::sim::EgoRuntime;
 use crate::sumo::codec::Value;
 use crate::sumo::error::SumoError;
 use crate::sumo::net::av_placement;
 use crate::sumo::sim::{AV_SUMO_ID, SLOW_SUMO_ID, SumoSim};
 use crate::sumo::traci::{Batch, add_vehicle, id};
-use crate::vehicle::{Control, EGO_ID, Origin, Vehicle};
+use crate::vehicle::Vehicle;
 
 impl SumoSim {
     /// Remove SUMO vehicles, place the AV (and the slower vehicle) — the same rules as
     /// the built-in simulator's insertion.
     pub(crate) fn insert_ego(&mut self) -> Result<(), SumoError> {
         let e = self.cfg.ego.clone();
-        let len = e.bicycle.length;
-        let (lane, x, speed) = match self.cfg.kind {
-            ScenarioKind::Merge => (0, e.merge_start_x, e.merge_initial_speed),
-            ScenarioKind::LaneChange => (
-                e.lane_change_lane,
-                e.lane_change_start_x,
-                e.slow_vehicle_speed,
-            ),
-        };
         let slow_len = self.cfg.drivers.length.mean;
-        let slow_x = x + len / 2.0 + e.slow_vehicle_gap + slow_len / 2.0;
-        let lo = x - len / 2.0 - e.clear_behind;
-        let hi = match self.cfg.kind {
-            ScenarioKind::LaneChange => slow_x + slow_len / 2.0 + e.clear_ahead,
-            ScenarioKind::Merge => x + len / 2.0 + e.clear_ahead,
-        };
-        let y = self.road.center_y(lane);
-        let ego = Vehicle {
-            id: EGO_ID,
-            control: Control::Ego,
-            origin: Origin::Placed,
-            x,
-            y,
-            heading: 0.0,
-            v: speed,
-            a: 0.0,
-            length: len,
-            width: e.bicycle.width,
-            lane,
-            lane_change: None,
-            last_lane_change_end: f64::NEG_INFINITY,
-            zone_entry: None,
-        };
-        let fp = ego.footprint();
+        let placement = EgoPlacement::new(&self.cfg, &self.road, Some(slow_len));
+        let lane = placement.lane;
+        let x = placement.vehicle.x;
+        let len = placement.vehicle.length;
         let mut remove = Vec::new();
         for (slot, v) in self.vehicles.iter().enumerate() {
-            let (hx, _) = v.half_extents();
-            let in_window = self.index.is_in(slot, lane) && v.x + hx > lo && v.x - hx < hi;
-            if in_window || v.footprint().overlaps(&fp) {
+            if placement.must_clear(v, self.index.is_in(slot, lane)) {
                 remove.push(self.sumo_ids[slot].clone());
             }
         }
@@ -72,20 +40,15 @@ impl SumoSim {
         self.drop_vehicles(&remove);
         self.index_now();
         // Behind a queue the AV starts no faster than it can stop at comfortable braking.
-        let ahead = self
-            .vehicles
-            .iter()
-            .enumerate()
-            .filter(|&(slot, v)| self.index.is_in(slot, lane) && v.x > x)
-            .min_by(|a, b| a.1.x.total_cmp(&b.1.x))
-            .map(|(_, v)| (v.rear() - (x + len / 2.0), v.v));
-        let speed = match ahead {
-            Some((gap, v_lead)) => {
-                let room = (gap - e.idm.s0).max(0.0);
-                speed.min(v_lead + (2.0 * e.idm.b_comf * room).sqrt())
-            }
-            None => speed,
-        };
+        let ahead = nearest_ahead(
+            self.vehicles
+                .iter()
+                .enumerate()
+                .filter(|&(slot, _)| self.index.is_in(slot, lane))
+                .map(|(_, v)| v),
+            x,
+        );
+        let speed = placement.start_speed(&self.cfg, ahead);
         let place = av_placement(&self.road);
         let sumo_lane = match self.cfg.kind {
             ScenarioKind::Merge => lane,
@@ -105,7 +68,7 @@ impl SumoSim {
         );
         b.set_vehicle(id::VAR_SPEEDSETMODE, AV_SUMO_ID, &Value::Int(0));
         b.set_vehicle(id::VAR_LANECHANGE_MODE, AV_SUMO_ID, &Value::Int(0));
-        if self.cfg.kind == ScenarioKind::LaneChange {
+        if let Some(slow_x) = placement.slow_x {
             b.set_vehicle(
                 id::ADD_FULL,
                 SLOW_SUMO_ID,
@@ -127,13 +90,11 @@ impl SumoSim {
             self.next_id += 1;
         }
         self.traci.send(&b)?;
-        let state = BicycleState {
-            x,
-            y,
-            psi: 0.0,
+        let state = placement.state(speed);
+        self.vehicles.push(Vehicle {
             v: speed,
-        };
-        self.vehicles.push(Vehicle { v: speed, ..ego });
+            ..placement.vehicle
+        });
         self.sumo_ids.push(AV_SUMO_ID.to_string());
         self.ego = Some(EgoRuntime { state, steer: 0.0 });
         self.index_now();
@@ -141,24 +102,14 @@ impl SumoSim {
     }
 
     pub(crate) fn check_end(&mut self) -> StepOutcome {
-        if let Some(c) = self.sweep.first_collision(&self.vehicles, self.time) {
-            return StepOutcome::Collision(c);
-        }
-        if let Some(ego) = self.ego {
-            let v = self.vehicles.iter().find(|v| v.is_ego());
-            if let Some(reason) = v.and_then(|v| self.road.off_road(&v.footprint())) {
-                return StepOutcome::EgoOffRoad {
-                    time: self.time,
-                    reason,
-                };
-            }
-            if ego.state.x >= self.road.length - self.cfg.ego.finish_before_end {
-                return StepOutcome::EgoFinished { time: self.time };
-            }
-        }
-        if self.warmed_up && self.time - self.run_start >= self.cfg.max_run_s - 1e-9 {
-            return StepOutcome::TimeLimit { time: self.time };
-        }
-        StepOutcome::Running
+        run_end(RunEnd {
+            sweep: &mut self.sweep,
+            vehicles: &self.vehicles,
+            road: &self.road,
+            cfg: &self.cfg,
+            ego_x: self.ego.map(|e| e.state.x),
+            time: self.time,
+            run_start: self.warmed_up.then_some(self.run_start),
+        })
     }
 }
