@@ -13,6 +13,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use riskmerge_dynamics::bicycle::BicycleState;
 use riskmerge_dynamics::idm::integrate;
+use riskmerge_map::MapConfig;
 
 use crate::collision::Sweep;
 use crate::config::{ScenarioConfig, ScenarioKind};
@@ -24,7 +25,7 @@ use crate::lateral;
 use crate::longitudinal::human_accel;
 use crate::merging::{self, AcceptedGap};
 use crate::mobil;
-use crate::outcome::{EgoCommand, StepOutcome};
+use crate::outcome::{EgoCommand, RunEnd, StepOutcome, run_end};
 use crate::road::{LEFTMOST_LANE, MERGE_TARGET_LANE, Road};
 use crate::vehicle::{Control, LaneChange, Origin, Vehicle, VehicleId};
 use crate::world::World;
@@ -71,11 +72,12 @@ fn stream(seed: u64, s: u64) -> ChaCha8Rng {
 }
 
 impl Sim {
-    /// Build the scenario, run the traffic-only warm-up and insert the AV (if configured).
-    /// Same config and seed ⇒ the same run.
-    pub fn new(cfg: &ScenarioConfig, seed: u64) -> Result<Sim, ConfigError> {
+    /// Build the scenario on `map`, run the traffic-only warm-up and insert the AV (if
+    /// configured). Same config, map and seed ⇒ the same run.
+    pub fn new(cfg: &ScenarioConfig, map: &MapConfig, seed: u64) -> Result<Sim, ConfigError> {
         cfg.validate()?;
-        let road = Road::new(cfg);
+        let road = Road::new(cfg.kind, map)?;
+        cfg.validate_on(&road)?;
         let ratio = (cfg.decision_interval_s / cfg.dt).round();
         // Validated: ratio is a positive integer-valued float.
         let decision_every = ratio as u64;
@@ -306,7 +308,7 @@ impl Sim {
         let mut any = false;
         for s in 0..self.sources.len() {
             let (lane, entry_x) = (self.sources[s].lane, self.sources[s].entry_x);
-            self.sources[s].generate(self.time, &self.cfg);
+            self.sources[s].generate(self.time, &self.cfg, self.road.speed_limit);
             let leader = self.index.last(lane).map(|l| {
                 let v = &self.vehicles[l];
                 (v.rear() - entry_x, v.v)
@@ -348,24 +350,14 @@ impl Sim {
     }
 
     fn check_end(&mut self) -> StepOutcome {
-        if let Some(c) = self.sweep.first_collision(&self.vehicles, self.time) {
-            return StepOutcome::Collision(c);
-        }
-        if let Some(ego) = self.ego {
-            let v = self.vehicles.iter().find(|v| v.is_ego());
-            if let Some(reason) = v.and_then(|v| self.road.off_road(&v.footprint())) {
-                return StepOutcome::EgoOffRoad {
-                    time: self.time,
-                    reason,
-                };
-            }
-            if ego.state.x >= self.road.length - self.cfg.ego.finish_before_end {
-                return StepOutcome::EgoFinished { time: self.time };
-            }
-        }
-        if self.warmed_up && self.time - self.run_start >= self.cfg.max_run_s - 1e-9 {
-            return StepOutcome::TimeLimit { time: self.time };
-        }
-        StepOutcome::Running
+        run_end(RunEnd {
+            sweep: &mut self.sweep,
+            vehicles: &self.vehicles,
+            road: &self.road,
+            cfg: &self.cfg,
+            ego_x: self.ego.map(|e| e.state.x),
+            time: self.time,
+            run_start: self.warmed_up.then_some(self.run_start),
+        })
     }
 }
