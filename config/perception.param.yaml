@@ -1,9 +1,9 @@
 # Perception (riskmerge_perception::PerceptionConfig). Units: SI (m, s, rad, m/s, m/s²);
 # psd = spectral density of the white noise driving a filter (jerk: m²/s⁵, accel: m²/s³).
 # map and radars/ego_sensors repeat the simulator road and config/sensors.param.yaml (a test
-# checks the defaults agree). The perception node replaces map.lane_width_m, lowest_lane and
-# merge_end_x_m with the road of the scenario it runs (suite.scenario), as the in-process
-# runner does. Generated from the Rust defaults (the one source):
+# checks the defaults agree). The perception node replaces map.lane_width_m, lowest_lane,
+# highest_lane and merge_end_x_m with the shared map (config/map/<scenario>.param.yaml, `/**`
+# map.*, required); target_lane is the mission's target lane (3 in the lane change). Generated from the Rust defaults (the one source):
 #   cargo run -p riskmerge_perception --example write_perception_params > config/perception.param.yaml
 # (then re-add this header). A test checks this file equals the defaults.
 perception:
@@ -92,3 +92,4 @@ perception:
       radar_period_s: 0.05
       gps_period_s: 0.1
       odometry_period_s: 0.02
+    target_lane: 1

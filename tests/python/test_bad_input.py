@@ -120,12 +120,10 @@ Garbage = make_idl_struct("Garbage", "riskmerge_msgs::msg::dds_::Surroundings_",
 
 
 def node_cmd(name: str) -> list[str]:
+    """Each node reads only its own file, the shared suite file and the scenario's map."""
     args = [str(BIN / name), "--ros-args", "--params-file", str(CFG / "suite.param.yaml"),
             "-p", "suite.clock_mode:=realtime", "-p", "use_sim_time:=false",
-            "--params-file", str(CFG / "sim_bridge.param.yaml")]
-    if name == "risk_assessment":
-        args += ["--params-file", str(CFG / "planner.param.yaml"),
-                 "--params-file", str(CFG / "controller.param.yaml")]
+            "--params-file", str(CFG / "map" / "merge.param.yaml")]
     args += ["--params-file", str(CFG / f"{name}.param.yaml")]
     return args
 

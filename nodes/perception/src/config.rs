@@ -204,6 +204,10 @@ pub struct PerceptionConfig {
     pub limits: InputLimits,
     /// Stale sensor streams (`Surroundings.stale_sensors`).
     pub freshness: Freshness,
+    /// The mission's target lane (the lane the AV merges or changes into), for the
+    /// neighbour roles (`PerceptionInputs::target_lane`): 1 in the merge scenario, 3 in
+    /// the lane change.
+    pub target_lane: u8,
 }
 
 impl Default for PerceptionConfig {
@@ -270,6 +274,7 @@ impl Default for PerceptionConfig {
                 gps_period_s: 1.0 / s.gps.rate_hz,
                 odometry_period_s: 1.0 / s.odometry.rate_hz,
             },
+            target_lane: 1,
         }
     }
 }
@@ -296,6 +301,12 @@ impl NodeConfig for PerceptionConfig {
             }
         });
         c.group("origin", |c| check_origin(c, &self.origin));
+        c.rule(
+            "target_lane",
+            self.target_lane,
+            self.target_lane <= 16,
+            "0 ..= 16",
+        );
         c.range("ego_length_m", self.ego_length_m, Range::closed(1.0, 30.0));
         c.range(
             "neighbour_width_m",

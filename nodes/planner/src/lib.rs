@@ -25,6 +25,7 @@ pub mod config;
 pub mod inputs;
 pub mod lane_change;
 pub mod merge;
+pub mod node_params;
 pub mod output;
 mod planner;
 pub mod poly;

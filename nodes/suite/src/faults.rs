@@ -478,7 +478,7 @@ mod tests {
 
     #[test]
     fn parameters_load_from_the_command_line_with_sim_time_by_default() {
-        use crate::suite_params::load_for;
+        use riskmerge_node::params::load_for;
         use riskmerge_params::RosArgs;
         let defaults = (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME);
         let load = |extra: &[&str]| {
@@ -497,7 +497,7 @@ mod tests {
             "delay_s:=0.5",
             "start_s:=3.0",
             "fault_gps:seed:=9",
-            "suite.seed:=4",
+            "suite.rate_hz:=20.0",
         ])
         .unwrap();
         assert!(l.use_sim_time);

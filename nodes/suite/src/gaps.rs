@@ -13,7 +13,7 @@ use riskmerge_experiment::calibration::{Calibration, calibrate};
 use riskmerge_experiment::{ExperimentConfig, ExperimentError, Strategy};
 use riskmerge_sim_bridge::{ScenarioConfig, ScenarioKind};
 
-use crate::suite_params::SuiteParams;
+use crate::run_params::RunParams as SuiteParams;
 
 /// The experiment settings of the calibration pass: `riskmerge experiment`'s defaults on
 /// the traffic backend of `sim`.

@@ -16,14 +16,14 @@
 
 use std::time::{Duration, Instant};
 
+use riskmerge_node::params::load;
+use riskmerge_node::topics;
+use riskmerge_node::{NodeError, exit_with};
+use riskmerge_ros::{Check, Clock, Diagnostics, NodeSetup, RawPublisher, Throttle, setup_node};
 use riskmerge_suite::faults::{
     DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME, FaultConfig, FaultCounters, FaultMode, FaultRelay,
     Phase,
 };
-use riskmerge_suite::runtime::{Fail, exit_with};
-use riskmerge_suite::suite_params::load;
-use riskmerge_suite::topics;
-use riskmerge_ros::{Check, Clock, Diagnostics, NodeSetup, RawPublisher, Throttle, setup_node};
 
 /// Poll period of the input and the clock.
 const TICK: Duration = Duration::from_millis(2);
@@ -87,7 +87,7 @@ impl Out<'_> {
     }
 }
 
-fn run(mut ns: NodeSetup) -> Result<(), Fail> {
+fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let loaded = load::<FaultConfig>(
         &ns.node,
         &ns.ros_args,

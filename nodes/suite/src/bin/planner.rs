@@ -1,60 +1,49 @@
-//! `planner`: `/perception/surroundings` + `/risk/merge` -> `/planner/state` and
-//! `/planner/events` (`ManeuverEvent`), with `riskmerge_planner::stage::PlannerStage` (the
-//! in-process runner's code). The lane-change risk of its cycles is published by
-//! `risk_assessment` (`/risk/lane_change`, see `riskmerge_suite::lane_change_risk`).
+//! `planner`: `/perception/surroundings` + `/risk/merge` -> `/planner/state`,
+//! `/planner/events` (`ManeuverEvent`) and, in the lane change, `/risk/lane_change`
+//! (`LaneChangeRisk`, the decision of every cycle that evaluates one), with
+//! [`riskmerge_planner::stage::PlannerStage`] (the in-process runner's code).
 //!
-//! The scenario, strategy and mission lanes come from the shared `suite.*` parameters
-//! (`riskmerge_experiment::run::planner_config`, as in the runner). The `gap50` / `gap85`
-//! merge strategies get their critical gaps from the calibration pass of
-//! `riskmerge experiment` (`riskmerge_suite::gaps`), run at start-up before the node's
-//! writers appear.
+//! Parameters: only its own section (`planner: ros__parameters:`): the planner
+//! configuration (`scenario`, `merge.strategy`, `merge.merge_lane`, `merge.target_lane`,
+//! `lane_change.strategy|origin_lane|target_lane`, `merge.critical_gaps.*`, …) and the
+//! node's own `ego_length_m`, `neighbour_length_m`, `run.label`, `run.seed`, `risk_wait_s`
+//! (`riskmerge_planner::node_params`); plus `suite.*` and `use_sim_time`. It runs no
+//! calibration: with the `gap50` / `gap85` merge strategy the critical gaps of that
+//! strategy (`merge.critical_gaps.gap50.lead_m` and `.lag_m`, or `gap85`) must be given by a
+//! parameter file or `-p` (`riskmerge gaps --condition C --params-out FILE` writes them from
+//! the calibration pass `riskmerge experiment` runs); the shipped placeholders are refused
+//! (exit 2, naming `merge.critical_gaps`).
 //!
 //! Lockstep: the cycle of stamp t_k runs once both inputs stamped t_k are there (if the
-//! risk of t_k does not come within half of `suite.step_timeout_s`, e.g. the risk node
-//! rejected that input, the cycle runs without it, as the runner does). Real time: every new `Surroundings` runs a cycle with the newest
-//! risk; the stage's own freshness bounds make it fail safe on stale inputs. Within a cycle
-//! the events are written before the state (sim_bridge relies on it).
+//! risk of t_k does not come within `risk_wait_s`, e.g. the risk node rejected that input,
+//! the cycle runs without it, as the runner does). Real time: every new `Surroundings`
+//! runs a cycle with the newest risk; the stage's own freshness bounds make it fail safe
+//! on stale inputs, and no `Surroundings` at all for longer than them is reported (ERROR
+//! `inputs`). Within a cycle the events are written before the state (sim_bridge relies
+//! on it). The receive loop is the shared one (`riskmerge_node::cycles`).
 
-use std::time::{Duration, Instant};
+use std::process::ExitCode;
+use std::time::Duration;
 
-use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, MergeRisk, PlannerState, Surroundings};
-use riskmerge_suite::boundary::{check_surroundings, unknown};
-use riskmerge_suite::gaps::calibration_for;
-use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
-use riskmerge_suite::planning::{planner_setup, scenario};
-use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
-use riskmerge_suite::suite_params::{ClockMode, load};
-use riskmerge_suite::topics;
-use riskmerge_suite::wait::{Ticker, Woke, wait_two};
+use riskmerge_msgs::riskmerge_msgs::msg::{
+    LaneChangeRisk, ManeuverEvent, MergeRisk, PlannerState, Surroundings,
+};
+use riskmerge_node::NodeError;
+use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
+use riskmerge_node::params::{ClockMode, load_extra};
+use riskmerge_node::runtime::Runtime;
+use riskmerge_node::topics;
+use riskmerge_params::RosArgs;
 use riskmerge_planner::PlannerConfig;
-use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+use riskmerge_planner::config::{
+    DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME, MergeStrategy, Scenario,
+};
+use riskmerge_planner::node_params::PlannerNodeParams;
 use riskmerge_planner::stage::{PlannerStage, StageOutput};
-use riskmerge_ros::{RosPublisher, setup_node};
+use riskmerge_ros::{NodeSetup, RosPublisher};
+use riskmerge_suite::boundary::{check_surroundings, unknown};
 
-struct Outputs {
-    state: RosPublisher<PlannerState>,
-    events: RosPublisher<ManeuverEvent>,
-}
-
-impl Outputs {
-    fn publish(&self, o: &StageOutput, with_events: bool) -> Result<(), Fail> {
-        if with_events {
-            for e in &o.events {
-                self.events.publish(e.clone())?;
-            }
-        }
-        self.state.publish(o.state.clone())?;
-        Ok(())
-    }
-}
-
-/// The fail-safe reason of the last cycle, if it ran fail-safe.
-fn last_fail_safe(p: &Progress<StageOutput>) -> Option<String> {
-    match p.last_stamp().map(|k| p.seen(k)) {
-        Some(Seen::Repeat(o)) => o.output.fail_safe.clone(),
-        _ => None,
-    }
-}
+const NAME: &str = "planner";
 
 /// Why the planner is blind at node time `now_ns` if its last cycle (stamp `last_ns`) is
 /// older than `max_age_s` (before the first cycle the run has not started: `None`).
@@ -64,149 +53,182 @@ fn silence(now_ns: i64, last_ns: Option<i64>, max_age_s: f64) -> Option<String> 
         .then(|| format!("surroundings: none for {age:.3} s (> {max_age_s:.3} s): staying in lane"))
 }
 
-fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
-    let loaded = load::<PlannerConfig>(
-        &ns.node,
+/// The critical-gap keys the merge strategy of `cfg` needs (none for `risk` and the lane
+/// change).
+fn needed_gaps(cfg: &PlannerConfig) -> &'static [&'static str] {
+    match (cfg.scenario, cfg.merge.strategy) {
+        (Scenario::Merge, MergeStrategy::Gap50) => &[
+            "merge.critical_gaps.gap50.lead_m",
+            "merge.critical_gaps.gap50.lag_m",
+        ],
+        (Scenario::Merge, MergeStrategy::Gap85) => &[
+            "merge.critical_gaps.gap85.lead_m",
+            "merge.critical_gaps.gap85.lag_m",
+        ],
+        _ => &[],
+    }
+}
+
+/// A gap strategy's critical gaps must come from a parameter file or `-p` (the
+/// calibration), never from the shipped placeholders; and be positive.
+fn check_gaps(cfg: &PlannerConfig, ros_args: &RosArgs, fqn: &str) -> Result<(), NodeError> {
+    let needed = needed_gaps(cfg);
+    if needed.is_empty() {
+        return Ok(());
+    }
+    let given = ros_args.params_for(fqn, NAME, "family")?;
+    let missing: Vec<&str> = needed
+        .iter()
+        .copied()
+        .filter(|k| given.get(k).is_none())
+        .collect();
+    if !missing.is_empty() {
+        return Err(NodeError::Missing {
+            key: "merge.critical_gaps",
+            message: format!(
+                "strategy {:?} needs {} from the calibration (riskmerge gaps --condition C --params-out FILE, then --params-file FILE); the shipped values are placeholders",
+                cfg.merge.strategy,
+                missing.join(" and ")
+            ),
+        });
+    }
+    let g = &cfg.merge.critical_gaps;
+    let pair = if cfg.merge.strategy == MergeStrategy::Gap50 {
+        g.gap50
+    } else {
+        g.gap85
+    };
+    if !(pair.lead_m > 0.0 && pair.lag_m > 0.0) {
+        return Err(NodeError::Missing {
+            key: "merge.critical_gaps",
+            message: format!(
+                "strategy {:?} needs positive critical gaps, got lead {} m lag {} m",
+                cfg.merge.strategy, pair.lead_m, pair.lag_m
+            ),
+        });
+    }
+    Ok(())
+}
+
+struct PlannerNode {
+    stage: PlannerStage,
+    clock_mode: ClockMode,
+    max_age_s: f64,
+    input_topic: String,
+    state: RosPublisher<PlannerState>,
+    events: RosPublisher<ManeuverEvent>,
+    lane_change_risk: RosPublisher<LaneChangeRisk>,
+}
+
+impl Node for PlannerNode {
+    type Primary = Surroundings;
+    type Secondary = MergeRisk;
+    type Output = StageOutput;
+
+    fn cycle(
+        &mut self,
+        rt: &mut Runtime,
+        _ns: i64,
+        s: Surroundings,
+        risk: Option<MergeRisk>,
+    ) -> Result<StageOutput, NodeError> {
+        // An implausible message is replaced by "nothing known" (the cycle of its stamp
+        // still runs, fail-safe, so lockstep goes on).
+        let s = match check_surroundings(&s) {
+            Ok(()) => s,
+            Err(e) => {
+                rt.counters.rejected += 1;
+                rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
+                unknown(&s)
+            }
+        };
+        let o = self.stage.step(Some(&s), risk.as_ref(), &s.header.stamp);
+        if let Some(why) = &o.output.fail_safe {
+            rt.counters.fail_safe += 1;
+            rt.warn("fail_safe", &format!("no maneuver: {why}"));
+        }
+        for e in &o.events {
+            self.events.publish(e.clone())?;
+        }
+        if let Some(l) = &o.lane_change_risk {
+            self.lane_change_risk.publish(l.clone())?;
+        }
+        self.state.publish(o.state.clone())?;
+        Ok(o)
+    }
+
+    fn republish(&mut self, o: &StageOutput) -> Result<(), NodeError> {
+        if let Some(l) = &o.lane_change_risk {
+            self.lane_change_risk.publish(l.clone())?;
+        }
+        Ok(self.state.publish(o.state.clone())?)
+    }
+
+    fn fail_safe(&self, rt: &Runtime, last: Option<(i64, &StageOutput)>) -> Option<String> {
+        // Real time: no surroundings at all (perception or sim_bridge gone) is stale input
+        // too, though no cycle runs to say so.
+        let silent = match self.clock_mode {
+            ClockMode::Realtime => {
+                silence(rt.clock.now().nanos(), last.map(|(k, _)| k), self.max_age_s)
+            }
+            ClockMode::Lockstep => None,
+        };
+        silent
+            .or_else(|| last.and_then(|(_, o)| o.output.fail_safe.as_ref().map(|r| r.to_string())))
+    }
+}
+
+fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
+    let fqn = ns.node.fully_qualified_name();
+    let (loaded, own) = load_extra::<PlannerConfig, PlannerNodeParams>(
+        &fqn,
+        ns.node.name(),
         &ns.ros_args,
         (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
     )?;
-    let suite = loaded.suite.clone();
-    let (cfg, stage_cfg) = planner_setup(&ns.ros_args, &suite, &loaded.config)?;
-    let mut stage = PlannerStage::new(cfg, stage_cfg)
-        .map_err(|e| Fail(2, format!("planner configuration: {e}")))?;
-    // The gap strategies' critical gaps, from the calibration pass `riskmerge experiment`
-    // runs (before any writer exists, so sim_bridge starts once they are set).
-    let sim = scenario(&ns.ros_args, &suite)?;
-    let started = Instant::now();
-    if let Some(c) =
-        calibration_for(&suite, &sim).map_err(|e| Fail(1, format!("critical gaps: {e}")))?
-    {
-        log::info!(
-            "critical gaps of {} from {} human merges (seed {}, {:.0} s, {:.1} s wall): gap50 lead {:.2} m lag {:.2} m, gap85 lead {:.2} m lag {:.2} m",
-            c.condition.name(),
-            c.merges,
-            c.seed,
-            c.recorded_s,
-            started.elapsed().as_secs_f64(),
-            c.gaps.gap50.lead_m,
-            c.gaps.gap50.lag_m,
-            c.gaps.gap85.lead_m,
-            c.gaps.gap85.lag_m
-        );
-        stage.set_critical_gaps(c.gaps);
-    }
+    let cfg = loaded.config;
+    check_gaps(&cfg, &ns.ros_args, &fqn)?;
+    let stage =
+        PlannerStage::new(cfg, own.stage_config()).map_err(|e| NodeError::stage_config(NAME, e))?;
     let node = &mut ns.node;
     let surroundings =
         node.subscription::<Surroundings>(topics::SURROUNDINGS, topics::pipeline())?;
     let risk = node.subscription::<MergeRisk>(topics::MERGE_RISK, topics::pipeline())?;
-    let out = Outputs {
+    let mut me = PlannerNode {
+        stage,
+        clock_mode: loaded.suite.clock_mode,
+        max_age_s: cfg.max_input_age_s(),
+        input_topic: surroundings.topic().to_owned(),
         events: node.publisher(topics::PLANNER_EVENTS, topics::events())?,
+        lane_change_risk: node.publisher(topics::LANE_CHANGE_RISK, topics::pipeline())?,
         state: node.publisher(topics::PLANNER_STATE, topics::pipeline())?,
     };
     let mut rt = Runtime::new(node, loaded.use_sim_time)?;
-    let max_age_s = cfg.max_input_age_s();
-    let mut ticker = Ticker::new(Duration::from_millis(20));
-    let mut join: Join<Surroundings, MergeRisk> = Join::default();
-    let mut progress: Progress<StageOutput> = Progress::default();
-    let mut waiting_since: Option<(i64, Instant)> = None;
     log::info!(
-        "{} ready: {} {} strategy {} ({:?})",
+        "{} ready: {:?} {:?}/{:?} run {:?} seed {} ({:?})",
         node.fully_qualified_name(),
-        riskmerge_experiment::spec::scenario_name(suite.scenario),
-        suite.condition.name(),
-        suite.strategy.name(),
-        suite.clock_mode
+        cfg.scenario,
+        cfg.merge.strategy,
+        cfg.lane_change.strategy,
+        own.run.label,
+        own.run.seed,
+        loaded.suite.clock_mode
     );
-    loop {
-        match wait_two(&surroundings, &risk, &mut ticker, &ns.shutdown) {
-            Woke::Shutdown => break,
-            Woke::Tick => {}
-            Woke::First(Err(e)) | Woke::Second(Err(e)) => rt.read_error(&e),
-            Woke::First(Ok((s, _))) => {
-                let k = stamp_ns(&s.header.stamp);
-                // An implausible message is replaced by "nothing known" (the cycle of its
-                // stamp still runs, fail-safe, so lockstep goes on).
-                let s = match check_surroundings(&s) {
-                    Ok(()) => s,
-                    Err(e) => {
-                        rt.counters.rejected += 1;
-                        rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
-                        unknown(&s)
-                    }
-                };
-                match progress.seen(k) {
-                    Seen::Old => rt.old_input(surroundings.topic()),
-                    Seen::Repeat(o) => {
-                        rt.counters.repeats += 1;
-                        out.publish(o, false)?;
-                    }
-                    Seen::Fresh => {
-                        join.push_primary(k, s);
-                        if waiting_since.is_none_or(|(w, _)| w != k) {
-                            waiting_since = Some((k, Instant::now()));
-                        }
-                    }
-                }
-            }
-            Woke::Second(Ok((r, _))) => join.push_secondary(stamp_ns(&r.header.stamp), r),
-        }
-        // Cycles ready to run.
-        loop {
-            let ready = match suite.clock_mode {
-                ClockMode::Lockstep => match join.next_matched() {
-                    Some((k, s, r)) => Some((k, s, Some(r))),
-                    None => {
-                        // The risk of t_k is not coming (rejected input): run without it.
-                        let overdue = waiting_since.is_some_and(|(_, t)| {
-                            t.elapsed().as_secs_f64() > 0.5 * suite.step_timeout_s
-                        });
-                        if overdue {
-                            join.next_latest().map(|(k, s, _)| (k, s, None))
-                        } else {
-                            None
-                        }
-                    }
-                },
-                ClockMode::Realtime => join
-                    .next_latest()
-                    .map(|(k, s, r)| (k, s, r.map(|(_, r)| r))),
-            };
-            let Some((k, s, r)) = ready else { break };
-            if !matches!(progress.seen(k), Seen::Fresh) {
-                continue;
-            }
-            let o = stage.step(Some(&s), r.as_ref(), &s.header.stamp);
-            rt.counters.processed += 1;
-            if let Some(why) = &o.output.fail_safe {
-                rt.counters.fail_safe += 1;
-                rt.warn("fail_safe", &format!("no maneuver: {why}"));
-            }
-            out.publish(&o, true)?;
-            progress.done(k, o);
-            waiting_since = None;
-        }
-        // Real time: no surroundings at all (perception or sim_bridge gone) is stale input
-        // too, though no cycle runs to say so.
-        let silent = match suite.clock_mode {
-            ClockMode::Realtime => {
-                silence(rt.clock.now().nanos(), progress.last_stamp(), max_age_s)
-            }
-            ClockMode::Lockstep => None,
-        };
-        let fail_safe = silent.or_else(|| last_fail_safe(&progress));
-        rt.report(fail_safe.as_deref())?;
-    }
-    rt.flush()?;
-    log::info!("stopping after {} cycles", rt.counters.processed);
+    let inputs = Inputs {
+        primary: &surroundings,
+        secondary: Some(&risk),
+        pairing: Pairing::for_mode(
+            loaded.suite.clock_mode,
+            Some(Duration::from_secs_f64(own.risk_wait_s)),
+            None,
+        ),
+        tick: Duration::from_millis(20),
+    };
+    let cycles = spin(&mut me, &mut rt, inputs, &ns.shutdown)?;
+    log::info!("stopping after {cycles} cycles");
     Ok(())
 }
 
-fn main() -> std::process::ExitCode {
-    match setup_node("planner", "/", std::env::args().skip(1)) {
-        Ok(ns) => exit_with("planner", run(ns)),
-        Err(e) => {
-            eprintln!("planner: {e}");
-            std::process::ExitCode::from(e.exit_code())
-        }
-    }
+fn main() -> ExitCode {
+    riskmerge_node::error::main(NAME, run)
 }

@@ -35,15 +35,12 @@ use riskmerge_experiment::{ExperimentConfig, PerceptionKind, RunSpec};
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::diagnostic_msgs::msg::DiagnosticArray;
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
-use riskmerge_suite::lockstep::stamp_ns;
-use riskmerge_suite::monitor::{RunMonitor, summary_json};
-use riskmerge_suite::runtime::Fail;
-use riskmerge_suite::suite_params::{
-    ClockMode, Loaded, SuiteParams, generated_defaults, load, load_embedded,
-};
-use riskmerge_suite::topics;
-use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_suite::watchdog::NodeWatch;
+use riskmerge_node::NodeError;
+use riskmerge_node::lockstep::stamp_ns;
+use riskmerge_node::params::{ClockMode, Loaded, generated_defaults};
+use riskmerge_node::topics;
+use riskmerge_node::wait::{Ticker, Woke, wait_two};
+use riskmerge_node::watchdog::NodeWatch;
 use riskmerge_planner::PlannerConfig;
 use riskmerge_risk_assessment::RiskConfig;
 use riskmerge_risk_assessment::stage::sec_to_stamp;
@@ -53,6 +50,8 @@ use riskmerge_ros::{
 };
 use riskmerge_sensors::SensorsConfig;
 use riskmerge_sim_bridge::{EgoCommand, ScenarioConfig, StepOutcome, open_backend};
+use riskmerge_suite::monitor::{RunMonitor, summary_json};
+use riskmerge_suite::run_params::{RunParams as SuiteParams, load, load_embedded};
 
 /// Everything the node is configured with.
 struct Setup {
@@ -71,7 +70,7 @@ fn spec(s: &SuiteParams) -> RunSpec {
     }
 }
 
-fn configure(node: &NodeHandle, ros_args: &riskmerge_params::RosArgs) -> Result<Setup, Fail> {
+fn configure(node: &NodeHandle, ros_args: &riskmerge_params::RosArgs) -> Result<Setup, NodeError> {
     let defaults = (
         riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
         riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
@@ -133,7 +132,11 @@ struct Inputs {
 }
 
 /// Waits until the other nodes are discovered.
-fn wait_for_peers(node: &NodeHandle, suite: &SuiteParams, shutdown: &Shutdown) -> Result<(), Fail> {
+fn wait_for_peers(
+    node: &NodeHandle,
+    suite: &SuiteParams,
+    shutdown: &Shutdown,
+) -> Result<(), NodeError> {
     let timeout = Duration::from_secs_f64(suite.start_timeout_s);
     let resolve = |t: &str| node.resolve_topic(t);
     let command = resolve(topics::COMMAND)?;
@@ -171,25 +174,19 @@ fn wait_for_peers(node: &NodeHandle, suite: &SuiteParams, shutdown: &Shutdown) -
             ok = ok && node.wait_until(|h| h.subscription_count(topic), *n, timeout, shutdown);
         }
         if !ok {
-            return Err(Fail(
-                1,
-                format!(
-                    "suite.record is true but the recorder did not subscribe to every topic within {} s",
-                    suite.start_timeout_s
-                ),
-            ));
+            return Err(NodeError::Run(format!(
+                "suite.record is true but the recorder did not subscribe to every topic within {} s",
+                suite.start_timeout_s
+            )));
         }
     }
     if ok || shutdown.is_requested() {
         Ok(())
     } else {
-        Err(Fail(
-            1,
-            format!(
-                "the other nodes were not discovered within {} s (need writers of {command}, {state}, {events} and {readers} reader(s) of {input_topic})",
-                suite.start_timeout_s
-            ),
-        ))
+        Err(NodeError::Run(format!(
+            "the other nodes were not discovered within {} s (need writers of {command}, {state}, {events} and {readers} reader(s) of {input_topic})",
+            suite.start_timeout_s
+        )))
     }
 }
 
@@ -231,14 +228,14 @@ fn run(
     node: &mut NodeHandle,
     setup: &Setup,
     shutdown: &Shutdown,
-) -> Result<serde_json::Value, Fail> {
+) -> Result<serde_json::Value, NodeError> {
     let suite = &setup.suite;
     let mut sim = open_backend(setup.sim.backend, &setup.sim, suite.seed, &setup.sim.sumo)
         .map_err(|e| {
-            Fail(
-                2,
-                format!("traffic backend `{}`: {e}", setup.sim.backend.name()),
-            )
+            NodeError::Config(format!(
+                "traffic backend `{}`: {e}",
+                setup.sim.backend.name()
+            ))
         })?;
     match sim.process_id() {
         Some(pid) => log::info!(
@@ -329,13 +326,10 @@ fn run(
                                     (None, Some(_)) => "/control/command",
                                     _ => "/planner/state",
                                 };
-                                return Err(Fail(
-                                    1,
-                                    format!(
-                                        "lockstep: step {step} (t = {now:.2} s) not answered within {} s: no {missing} stamped {}",
-                                        suite.step_timeout_s, ros_now
-                                    ),
-                                ));
+                                return Err(NodeError::Run(format!(
+                                    "lockstep: step {step} (t = {now:.2} s) not answered within {} s: no {missing} stamped {}",
+                                    suite.step_timeout_s, ros_now
+                                )));
                             }
                             if sent.elapsed().as_secs_f64() > suite.resend_s {
                                 out.publish(&msgs, ros_now)?;
@@ -409,13 +403,10 @@ fn run(
             break true;
         }
         let outcome = sim.step(&command).map_err(|e| {
-            Fail(
-                1,
-                format!(
-                    "traffic backend `{}` failed at step {step}: {e}",
-                    sim.kind().name()
-                ),
-            )
+            NodeError::Run(format!(
+                "traffic backend `{}` failed at step {step}: {e}",
+                sim.kind().name()
+            ))
         })?;
         step += 1;
         if outcome.is_terminal() || outcome == StepOutcome::InvalidCommand {
@@ -471,21 +462,20 @@ fn run(
     diagnostics.publish_now(RosTime::from_nanos(stamp_ns(&sec_to_stamp(sim.time()))))?;
     shutdown.wait_timeout(Duration::from_millis(200));
     if !ended {
-        return Err(Fail(
-            1,
-            format!("interrupted at step {step}; partial summary: {summary}"),
-        ));
+        return Err(NodeError::Run(format!(
+            "interrupted at step {step}; partial summary: {summary}"
+        )));
     }
     Ok(summary)
 }
 
-fn in_process(setup: &Setup) -> Result<serde_json::Value, Fail> {
+fn in_process(setup: &Setup) -> Result<serde_json::Value, NodeError> {
     // The gap strategies' critical gaps: the same calibration pass the planner node runs.
     let gaps = riskmerge_suite::gaps::calibration_for(&setup.suite, &setup.sim)
-        .map_err(|e| Fail(1, format!("critical-gap calibration: {e}")))?
+        .map_err(|e| NodeError::Run(format!("critical-gap calibration: {e}")))?
         .map(|c| c.gaps);
     let r = riskmerge_experiment::run_one(&spec(&setup.suite), &setup.exp, gaps)
-        .map_err(|e| Fail(1, format!("in-process run: {e}")))?;
+        .map_err(|e| NodeError::Run(format!("in-process run: {e}")))?;
     let mut summary = summary_json(&r);
     summary["backend"] = serde_json::json!(setup.sim.backend.name());
     Ok(summary)
@@ -521,10 +511,10 @@ fn main() -> ExitCode {
             println!("{summary}");
             ExitCode::SUCCESS
         }
-        Err(Fail(code, msg)) => {
-            log::error!("{msg}");
-            eprintln!("sim_bridge: {msg}");
-            ExitCode::from(code)
+        Err(e) => {
+            log::error!("{e}");
+            eprintln!("sim_bridge: {e}");
+            ExitCode::from(e.exit_code())
         }
     }
 }

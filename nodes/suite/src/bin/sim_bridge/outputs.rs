@@ -9,13 +9,13 @@ use riskmerge_msgs::riskmerge_msgs::msg::{
 };
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_suite::runtime::Fail;
-use riskmerge_suite::suite_params::SuiteParams;
-use riskmerge_suite::topics;
+use riskmerge_node::NodeError;
+use riskmerge_node::topics;
 use riskmerge_risk_assessment::stage::sec_to_stamp;
 use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
 use riskmerge_sensors::SensorSuite;
 use riskmerge_sim_bridge::TrafficBackend;
+use riskmerge_suite::run_params::RunParams as SuiteParams;
 
 use crate::Setup;
 
@@ -73,13 +73,13 @@ fn traffic_state(sim: &dyn TrafficBackend, step: u64, header: &Header) -> Traffi
 }
 
 impl Outputs {
-    pub fn new(node: &mut NodeHandle, setup: &Setup) -> Result<Self, Fail> {
+    pub fn new(node: &mut NodeHandle, setup: &Setup) -> Result<Self, NodeError> {
         let q = topics::pipeline;
         let sensors = match setup.suite.perception {
             PerceptionKind::GroundTruth => None,
             PerceptionKind::Sensors => {
                 let suite = SensorSuite::new(&setup.sensors, setup.suite.sensor_seed)
-                    .map_err(|e| Fail(2, format!("sensors configuration: {e}")))?;
+                    .map_err(|e| NodeError::Config(format!("sensors configuration: {e}")))?;
                 let mut radars = Vec::new();
                 for (cfg, topic) in setup.sensors.radars.all().iter().zip(topics::RADARS) {
                     radars.push((cfg.frame_id.clone(), node.publisher(topic, q())?));
@@ -113,7 +113,7 @@ impl Outputs {
         sim: &dyn TrafficBackend,
         step: u64,
         source: &mut GroundTruth,
-    ) -> Result<StepMessages, Fail> {
+    ) -> Result<StepMessages, NodeError> {
         let stamp = sec_to_stamp(sim.time());
         let header = Header {
             stamp: stamp.clone(),
@@ -127,7 +127,7 @@ impl Outputs {
             m.surroundings = Some(
                 source
                     .surroundings(sim, &stamp)
-                    .map_err(|e| Fail(1, format!("ground-truth surroundings: {e}")))?,
+                    .map_err(|e| NodeError::Run(format!("ground-truth surroundings: {e}")))?,
             );
         }
         if let Some(s) = &mut self.sensors {
@@ -146,7 +146,7 @@ impl Outputs {
     }
 
     /// Publishes a step's messages, `/clock` last (perception steps on `/clock`).
-    pub fn publish(&self, m: &StepMessages, now: RosTime) -> Result<(), Fail> {
+    pub fn publish(&self, m: &StepMessages, now: RosTime) -> Result<(), NodeError> {
         self.truth.publish(m.truth.clone())?;
         if let (Some(p), Some(s)) = (&self.surroundings, &m.surroundings) {
             p.publish(s.clone())?;
@@ -179,7 +179,7 @@ impl Outputs {
         suite: &SuiteParams,
         event: u8,
         detail: String,
-    ) -> Result<(), Fail> {
+    ) -> Result<(), NodeError> {
         self.events.publish(ManeuverEvent {
             header: Header {
                 stamp: sec_to_stamp(sim.time()),

@@ -1,26 +1,9 @@
 //! What every event-driven node binary shares: the node clock, `/diagnostics` with input
-//! counters, rate-limited warnings, and the exit status of a failure.
+//! counters and rate-limited warnings.
 
 use std::time::{Duration, Instant};
 
-use riskmerge_params::ParamError;
 use riskmerge_ros::{Check, Clock, Diagnostics, NodeHandle, RosError, RosTime, Throttle};
-
-/// A failure with its exit status (2 configuration, 1 run time).
-#[derive(Debug)]
-pub struct Fail(pub u8, pub String);
-
-impl From<RosError> for Fail {
-    fn from(e: RosError) -> Self {
-        Fail(if e.is_config_error() { 2 } else { 1 }, e.to_string())
-    }
-}
-
-impl From<ParamError> for Fail {
-    fn from(e: ParamError) -> Self {
-        Fail(2, e.to_string())
-    }
-}
 
 /// Input counters reported on `/diagnostics`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -115,17 +98,5 @@ impl Runtime {
     pub fn flush(&mut self) -> Result<(), RosError> {
         let now: RosTime = self.clock.now();
         self.diagnostics.publish_now(now)
-    }
-}
-
-/// Runs `body` and turns its result into the process exit status, logging failures.
-pub fn exit_with(name: &str, r: Result<(), Fail>) -> std::process::ExitCode {
-    match r {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(Fail(code, msg)) => {
-            log::error!("{msg}");
-            eprintln!("{name}: {msg}");
-            std::process::ExitCode::from(code)
-        }
     }
 }
