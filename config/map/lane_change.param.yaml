@@ -1,0 +1,12 @@
+# The lane-change scenario's road (riskmerge_map::MapConfig::lane_change), read by sim_bridge,
+# perception and the controller. Units: m, m/s. Generated from the Rust constructors (the one source):
+#   cargo run -p riskmerge_map --example write_map_params
+# (tests/shipped.rs checks this file equals them).
+/**:
+  ros__parameters:
+    map:
+      lane_width_m: 3.7
+      lowest_lane: 1
+      highest_lane: 3
+      length_m: 2000.0
+      speed_limit_mps: 29.166666666666664
