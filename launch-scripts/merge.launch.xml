@@ -7,8 +7,10 @@
 
   The nodes are cargo binaries, not a ROS package, so `<node pkg=... exec=...>` cannot find
   them: each is an `<executable cmd="...">` with its path under `bin_dir` (build them first with
-  `cargo build -p riskmerge_suite`). sim_bridge prints the run summary and exits at the
+  `cargo build -p riskmerge_suite -p riskmerge`). sim_bridge prints the run summary and exits at the
   end of the scenario; `on_exit="shutdown"` then stops every other process, as merge.sh does.
+  Each node is given only its own parameters: /** (suite.param.yaml), its own file, the
+  road (config/map/merge.param.yaml) where it needs it, and the run's arguments as its own keys.
   With riskmerge_msgs built in the workspace, `ros2 topic echo /risk/merge` shows the posteriors.
 -->
 <launch>
@@ -25,16 +27,20 @@
   <arg name="respawn" default="false"/>
   <arg name="respawn_delay" default="1.0"/>
   <let name="cfg" value="$(var root)/config"/>
-  <let name="suite" value="--ros-args --params-file $(var cfg)/suite.param.yaml -p suite.scenario:=$(var scenario) -p suite.condition:=$(var condition) -p suite.strategy:=$(var strategy) -p suite.seed:=$(var seed) -p suite.sensor_seed:=$(var sensor_seed) -p suite.clock_mode:=$(var clock_mode) -p suite.perception:=$(var perception) --params-file $(var cfg)/sim_bridge.param.yaml"/>
+  <!-- gap50 / gap85: the critical gaps of the condition, a planner parameter file written by
+       `riskmerge gaps` (its options: condition C, params-out FILE); pass gaps_file:=FILE -->
+  <arg name="gaps_file" default="$(var root)/config/planner.param.yaml"/>
+  <let name="suite" value="--ros-args --params-file $(var cfg)/suite.param.yaml -p suite.clock_mode:=$(var clock_mode)"/>
+  <let name="map" value="$(var cfg)/map/merge.param.yaml"/>
 
   <executable name="risk_assessment" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
-      cmd="$(var bin_dir)/risk_assessment $(var suite) --params-file $(var cfg)/planner.param.yaml --params-file $(var cfg)/controller.param.yaml --params-file $(var cfg)/risk_assessment.param.yaml"/>
+      cmd="$(var bin_dir)/risk_assessment $(var suite) --params-file $(var cfg)/risk_assessment.param.yaml"/>
   <executable name="planner" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
-      cmd="$(var bin_dir)/planner $(var suite) --params-file $(var cfg)/planner.param.yaml"/>
+      cmd="$(var bin_dir)/planner $(var suite) --params-file $(var cfg)/planner.param.yaml --params-file $(var gaps_file) -p scenario:=merge -p merge.strategy:=$(var strategy) -p run.label:=$(var scenario)_$(var condition) -p run.seed:=$(var seed)"/>
   <executable name="controller" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
-      cmd="$(var bin_dir)/controller $(var suite) --params-file $(var cfg)/controller.param.yaml"/>
+      cmd="$(var bin_dir)/controller $(var suite) --params-file $(var cfg)/controller.param.yaml --params-file $(var map)"/>
   <executable name="recorder" output="screen"
       cmd="$(var bin_dir)/recorder --ros-args --params-file $(var cfg)/recorder.param.yaml -p use_sim_time:=true"/>
   <executable name="sim_bridge" output="screen" on_exit="shutdown"
-      cmd="$(var bin_dir)/sim_bridge $(var suite) --params-file $(var cfg)/risk_assessment.param.yaml --params-file $(var cfg)/planner.param.yaml --params-file $(var cfg)/controller.param.yaml"/>
+      cmd="$(var bin_dir)/sim_bridge $(var suite) --params-file $(var cfg)/sim_bridge.param.yaml --params-file $(var map) -p kind:=$(var scenario) -p condition:=$(var condition) -p strategy:=$(var strategy) -p seed:=$(var seed) -p sensor_seed:=$(var sensor_seed) -p perception:=$(var perception)"/>
 </launch>

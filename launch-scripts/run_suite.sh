@@ -88,7 +88,8 @@ case "$backend" in builtin|sumo) ;; *) echo "--backend must be builtin or sumo" 
 target="${CARGO_TARGET_DIR:-$root/target}"
 bin="${RISKMERGE_BIN_DIR:-$target/debug}"
 if [ "$build" = 1 ]; then
-  pkgs=(-p riskmerge_suite)
+  # riskmerge: `riskmerge gaps` gives the gap strategies their critical gaps.
+  pkgs=(-p riskmerge_suite -p riskmerge)
   [ "$record" = 1 ] && [ -d "$root/nodes/recorder" ] && pkgs+=(-p riskmerge_recorder)
   (cd "$root" && cargo build --quiet --bins "${pkgs[@]}") || { echo "cargo build failed" >&2; exit 2; }
 fi
@@ -120,13 +121,47 @@ if [ "$clock" = realtime ] && [ "$rt_priority" != 0 ]; then
   fi
 fi
 
-common=(--ros-args --params-file "$root/config/suite.param.yaml"
-  -p "suite.scenario:=$scenario" -p "suite.condition:=$condition" -p "suite.strategy:=$strategy"
-  -p "suite.seed:=$seed" -p "suite.sensor_seed:=$sensor_seed" -p "suite.clock_mode:=$clock"
-  -p "suite.perception:=$perception" -p "suite.record:=$record_flag")
-sim_args=(-p "sim_bridge:backend:=$backend")
-[ -n "$duration" ] && sim_args+=(-p "sim_bridge:max_run_s:=$duration")
-[ -n "$warm_up" ] && sim_args+=(-p "sim_bridge:warm_up_s:=$warm_up")
+# Each node gets only its own parameters (rcl rule): /** (suite.param.yaml: clock mode,
+# rate), its own file, the road (config/map/<scenario>.param.yaml) where it needs it, and
+# the run options as its own keys.
+cfg="$root/config"
+case "$scenario" in
+  merge) map_file="$cfg/map/merge.param.yaml" planner_scenario=merge target_lane=1
+    strategy_key=merge.strategy
+    lanes=() ;;
+  # The lane change starts in sim_bridge's ego.lane_change_lane (2) and changes into the
+  # road's highest lane (map.highest_lane, 3); the planner's defaults are 1 -> 2.
+  lane-change) map_file="$cfg/map/lane_change.param.yaml" planner_scenario=lane_change target_lane=3
+    strategy_key=lane_change.strategy
+    lanes=(-p lane_change.origin_lane:=2 -p lane_change.target_lane:=3) ;;
+  *) echo "unknown scenario $scenario" >&2; exit 2 ;;
+esac
+common=(--ros-args --params-file "$cfg/suite.param.yaml" -p "suite.clock_mode:=$clock")
+sim_args=(--params-file "$cfg/sim_bridge.param.yaml" --params-file "$map_file"
+  -p "kind:=$scenario" -p "condition:=$condition" -p "strategy:=$strategy" -p "seed:=$seed"
+  -p "sensor_seed:=$sensor_seed" -p "perception:=$perception" -p "record:=$record_flag"
+  -p "backend:=$backend")
+[ -n "$duration" ] && sim_args+=(-p "max_run_s:=$duration")
+[ -n "$warm_up" ] && sim_args+=(-p "warm_up_s:=$warm_up")
+planner_args=(--params-file "$cfg/planner.param.yaml" -p "scenario:=$planner_scenario"
+  -p "$strategy_key:=$strategy" "${lanes[@]}" -p "run.label:=${scenario}_${condition}"
+  -p "run.seed:=$seed")
+case "$strategy" in
+  gap50|gap85)
+    # The critical gaps of the condition: the calibration pass `riskmerge experiment` runs.
+    [ -x "$bin/riskmerge" ] || { echo "missing binary $bin/riskmerge (cargo build -p riskmerge)" >&2; exit 2; }
+    "$bin/riskmerge" gaps --condition "$condition" --backend "$backend" \
+      --params-out "$log_dir/critical_gaps.param.yaml" 2>>"$log_dir/gaps.log" \
+      || { echo "riskmerge gaps failed (logs: $log_dir/gaps.log)" >&2; tail -n 5 "$log_dir/gaps.log" >&2; exit 2; }
+    planner_args+=(--params-file "$log_dir/critical_gaps.param.yaml") ;;
+esac
+declare -A own_args=(
+  [sim_bridge]="${sim_args[*]@Q}"
+  [perception]="$(printf '%q ' --params-file "$cfg/perception.param.yaml" --params-file "$map_file" -p "target_lane:=$target_lane")"
+  [risk_assessment]="$(printf '%q ' --params-file "$cfg/risk_assessment.param.yaml")"
+  [planner]="${planner_args[*]@Q}"
+  [controller]="$(printf '%q ' --params-file "$cfg/controller.param.yaml" --params-file "$map_file")"
+)
 
 pids=()
 declare -A pid_name=() node_cmd=() respawns=()
@@ -191,16 +226,11 @@ for i in "${!faults[@]}"; do
 done
 for n in "${nodes[@]}"; do
   [ "$n" = sim_bridge ] && continue
-  params=()
-  # risk_assessment evaluates the lane-change stages with the planner's configuration.
-  [ "$n" = risk_assessment ] && params+=(--params-file "$root/config/planner.param.yaml"
-    --params-file "$root/config/controller.param.yaml")
-  [ -f "$root/config/$n.param.yaml" ] && params+=(--params-file "$root/config/$n.param.yaml")
-  start "$n" "${common[@]}" --params-file "$root/config/sim_bridge.param.yaml" "${params[@]}"
+  eval "own=(${own_args[$n]})"
+  start "$n" "${common[@]}" "${own[@]}"
 done
-start sim_bridge "${common[@]}" --params-file "$root/config/sim_bridge.param.yaml" \
-  --params-file "$root/config/risk_assessment.param.yaml" --params-file "$root/config/planner.param.yaml" \
-  --params-file "$root/config/controller.param.yaml" "${sim_args[@]}"
+eval "own=(${own_args[sim_bridge]})"
+start sim_bridge "${common[@]}" "${own[@]}"
 sim_pid=${pids[-1]}
 
 deadline=$((SECONDS + timeout))

@@ -26,6 +26,10 @@ enum Cmd {
     Fit(cmd::fit::FitArgs),
     /// Run the merge or lane-change experiment; write summary.json, report.md and plots.
     Experiment(cmd::experiment::ExperimentArgs),
+    /// One run in this process; prints the one-line summary sim_bridge prints.
+    Run(cmd::run::RunArgs),
+    /// Critical gaps of a condition as a planner parameter file (for gap50 / gap85).
+    Gaps(cmd::gaps::GapsArgs),
     /// MCAP bags: info, play, export --csv, recover.
     Bag(cmd::bag::BagArgs),
     /// Soak: the merge experiment over many seeds with randomised conditions.
@@ -39,6 +43,8 @@ fn main() -> ExitCode {
         Cmd::Risk(args) => cmd::risk::run(args),
         Cmd::Fit(args) => cmd::fit::run(args),
         Cmd::Experiment(args) => cmd::experiment::run(args),
+        Cmd::Run(args) => cmd::run::run(args),
+        Cmd::Gaps(args) => cmd::gaps::run(args),
         Cmd::Bag(args) => cmd::bag::run(args),
         Cmd::Soak(args) => cmd::soak::run(args),
     };

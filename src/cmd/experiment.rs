@@ -32,13 +32,13 @@ use riskmerge_sim_bridge::{BackendKind, Condition, ScenarioKind};
 use super::UsageError;
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum ScenarioArg {
+pub(crate) enum ScenarioArg {
     Merge,
     LaneChange,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum ConditionArg {
+pub(crate) enum ConditionArg {
     Uncongested,
     NearCongested,
     Congested,
@@ -46,7 +46,7 @@ enum ConditionArg {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum StrategyArg {
+pub(crate) enum StrategyArg {
     Risk,
     Gap50,
     Gap85,
@@ -55,13 +55,13 @@ enum StrategyArg {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum BackendArg {
+pub(crate) enum BackendArg {
     Builtin,
     Sumo,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum PerceptionArg {
+pub(crate) enum PerceptionArg {
     GroundTruth,
     Sensors,
 }
@@ -125,12 +125,12 @@ pub struct ExperimentArgs {
     font: PathBuf,
 }
 
-fn usage(msg: String) -> anyhow::Error {
+pub(crate) fn usage(msg: String) -> anyhow::Error {
     anyhow::Error::new(UsageError(msg))
 }
 
 /// A node's configuration: its shipped defaults, then `path` (errors name file and key).
-fn node_config<C: NodeConfig + Default>(path: &Path, flag: &str) -> Result<C> {
+pub(crate) fn node_config<C: NodeConfig + Default>(path: &Path, flag: &str) -> Result<C> {
     let bad = |e: riskmerge_params::ParamError| usage(format!("{flag} {}: {e}", path.display()));
     let defaults = riskmerge_params::to_param_yaml(C::NODE_NAME, &C::default()).map_err(bad)?;
     load_node_config::<C, _>(Some((&defaults, "<shipped defaults>")), &[path], &[])
@@ -138,12 +138,96 @@ fn node_config<C: NodeConfig + Default>(path: &Path, flag: &str) -> Result<C> {
         .map_err(bad)
 }
 
+impl ScenarioArg {
+    /// The scenario.
+    pub(crate) fn kind(self) -> ScenarioKind {
+        match self {
+            ScenarioArg::Merge => ScenarioKind::Merge,
+            ScenarioArg::LaneChange => ScenarioKind::LaneChange,
+        }
+    }
+}
+
+impl ConditionArg {
+    /// The one condition named (`None` for `all`).
+    pub(crate) fn one(self) -> Option<Condition> {
+        match self {
+            ConditionArg::Uncongested => Some(Condition::Uncongested),
+            ConditionArg::NearCongested => Some(Condition::NearCongested),
+            ConditionArg::Congested => Some(Condition::Congested),
+            ConditionArg::All => None,
+        }
+    }
+}
+
+impl StrategyArg {
+    /// The one strategy named (`None` for `all`).
+    pub(crate) fn one(self) -> Option<Strategy> {
+        match self {
+            StrategyArg::Risk => Some(Strategy::Risk),
+            StrategyArg::Gap50 => Some(Strategy::Gap50),
+            StrategyArg::Gap85 => Some(Strategy::Gap85),
+            StrategyArg::Ttc => Some(Strategy::Ttc),
+            StrategyArg::All => None,
+        }
+    }
+}
+
+impl BackendArg {
+    /// The backend.
+    pub(crate) fn kind(self) -> BackendKind {
+        match self {
+            BackendArg::Builtin => BackendKind::Builtin,
+            BackendArg::Sumo => BackendKind::Sumo,
+        }
+    }
+}
+
+impl PerceptionArg {
+    /// The perception source.
+    pub(crate) fn kind(self) -> PerceptionKind {
+        match self {
+            PerceptionArg::GroundTruth => PerceptionKind::GroundTruth,
+            PerceptionArg::Sensors => PerceptionKind::Sensors,
+        }
+    }
+}
+
+/// The shipped SUMO settings with `--sumo-binary` if given.
+pub(crate) fn sumo_config(binary: Option<&Path>) -> SumoConfig {
+    let mut sumo = SumoConfig::default();
+    if let Some(b) = binary {
+        sumo.sumo_binary = b.display().to_string();
+    }
+    sumo
+}
+
+/// The node configurations of `--risk-config`, `--planner-config`, `--controller-config`
+/// (shipped defaults where not given).
+pub(crate) fn node_configs(
+    risk: Option<&Path>,
+    planner: Option<&Path>,
+    controller: Option<&Path>,
+) -> Result<(RiskConfig, PlannerConfig, ControllerConfig)> {
+    let risk = match risk {
+        Some(path) => RiskConfig::from_param_files(&[path.to_path_buf()], &[])
+            .map_err(|e| usage(format!("--risk-config {}: {e}", path.display())))?,
+        None => RiskConfig::default(),
+    };
+    let planner = match planner {
+        Some(path) => node_config::<PlannerConfig>(path, "--planner-config")?,
+        None => PlannerConfig::default(),
+    };
+    let controller = match controller {
+        Some(path) => node_config::<ControllerConfig>(path, "--controller-config")?,
+        None => ControllerConfig::default(),
+    };
+    Ok((risk, planner, controller))
+}
+
 /// Runs the subcommand.
 pub fn run(args: ExperimentArgs) -> Result<()> {
-    let kind = match args.scenario {
-        ScenarioArg::Merge => ScenarioKind::Merge,
-        ScenarioArg::LaneChange => ScenarioKind::LaneChange,
-    };
+    let kind = args.scenario.kind();
     let conditions: Vec<Condition> = match (kind, args.condition) {
         (
             ScenarioKind::LaneChange,
@@ -156,18 +240,13 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
                 "--condition: the lane-change experiment runs near-congested traffic only".into(),
             ));
         }
-        (_, None | Some(ConditionArg::All)) => Condition::ALL.to_vec(),
-        (_, Some(ConditionArg::Uncongested)) => vec![Condition::Uncongested],
-        (_, Some(ConditionArg::NearCongested)) => vec![Condition::NearCongested],
-        (_, Some(ConditionArg::Congested)) => vec![Condition::Congested],
+        (_, None) => Condition::ALL.to_vec(),
+        (_, Some(c)) => c.one().map_or(Condition::ALL.to_vec(), |c| vec![c]),
     };
-    let strategies: Vec<Strategy> = match args.strategy {
-        StrategyArg::All => Strategy::of(kind).to_vec(),
-        StrategyArg::Risk => vec![Strategy::Risk],
-        StrategyArg::Gap50 => vec![Strategy::Gap50],
-        StrategyArg::Gap85 => vec![Strategy::Gap85],
-        StrategyArg::Ttc => vec![Strategy::Ttc],
-    };
+    let strategies: Vec<Strategy> = args
+        .strategy
+        .one()
+        .map_or(Strategy::of(kind).to_vec(), |s| vec![s]);
     if let Some(s) = strategies.iter().find(|s| !s.fits(kind)) {
         return Err(usage(format!(
             "--strategy {} does not apply to this scenario",
@@ -181,40 +260,22 @@ pub fn run(args: ExperimentArgs) -> Result<()> {
         .first_seed
         .checked_add(args.seeds)
         .ok_or_else(|| usage("--first-seed + --seeds overflows".into()))?;
-    let risk = match &args.risk_config {
-        Some(path) => RiskConfig::from_param_files(std::slice::from_ref(path), &[])
-            .map_err(|e| usage(format!("--risk-config {}: {e}", path.display())))?,
-        None => RiskConfig::default(),
-    };
-    let planner = match &args.planner_config {
-        Some(path) => node_config::<PlannerConfig>(path, "--planner-config")?,
-        None => PlannerConfig::default(),
-    };
-    let controller = match &args.controller_config {
-        Some(path) => node_config::<ControllerConfig>(path, "--controller-config")?,
-        None => ControllerConfig::default(),
-    };
+    let (risk, planner, controller) = node_configs(
+        args.risk_config.as_deref(),
+        args.planner_config.as_deref(),
+        args.controller_config.as_deref(),
+    )?;
     let compare = match &args.compare {
         Some(dir) => Some(Comparison::load(dir).map_err(|e| usage(e.to_string()))?),
         None => None,
     };
-    let mut sumo = SumoConfig::default();
-    if let Some(b) = &args.sumo_binary {
-        sumo.sumo_binary = b.display().to_string();
-    }
     let cfg = ExperimentConfig {
         risk,
         planner,
         controller,
-        backend: match args.backend {
-            BackendArg::Builtin => BackendKind::Builtin,
-            BackendArg::Sumo => BackendKind::Sumo,
-        },
-        sumo,
-        perception: match args.perception {
-            PerceptionArg::GroundTruth => PerceptionKind::GroundTruth,
-            PerceptionArg::Sensors => PerceptionKind::Sensors,
-        },
+        backend: args.backend.kind(),
+        sumo: sumo_config(args.sumo_binary.as_deref()),
+        perception: args.perception.kind(),
         ..ExperimentConfig::default()
     };
     let jobs = args

@@ -346,7 +346,10 @@ fn fit_gaps(a: GapsArgs) -> Result<()> {
     Ok(())
 }
 
-fn save_gaps(path: &Path, records: &[(riskmerge_sim_bridge::Condition, gaps::GapRecord)]) -> Result<()> {
+fn save_gaps(
+    path: &Path,
+    records: &[(riskmerge_sim_bridge::Condition, gaps::GapRecord)],
+) -> Result<()> {
     let mut text = String::from("side,gap,risk_status,condition\n");
     for (c, r) in records {
         text += &format!(

@@ -3,7 +3,9 @@
 pub mod bag;
 pub mod experiment;
 pub mod fit;
+pub mod gaps;
 pub mod risk;
+pub mod run;
 pub mod soak;
 
 /// Exit code for an error: 2 for bad input or configuration (the user can fix it), 1 otherwise.

@@ -10,12 +10,10 @@
 //! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → [`controller`]
 //! (`AckermannDriveStamped`) → backend.
 //!
-//! - [`spec`]: strategies, run specifications, [`ExperimentConfig`];
-//! - [`run`]: one run on a `riskmerge_sim_bridge::TrafficBackend` (built-in or SUMO);
-//!   [`monitor`]: its measurements and result (shared with the `sim_bridge` node);
-//!   [`observe`]: what it measures; [`metrics`]: the §9 formulas;
-//! - [`calibration`]: critical gaps G50/G85 from the simulator's human merges;
-//! - [`parallel`]: all runs on worker threads; [`result`]: runs, aggregates, JSON;
+//! One run — [`spec`], [`run`], [`monitor`], [`observe`], [`metrics`], [`calibration`],
+//! [`source`], [`controller`], [`perturb`] — is `riskmerge_run`'s (re-exported here); this
+//! crate is the harness around many of them:
+//! - [`parallel`]: all runs on worker threads; [`result`]: aggregates, `summary.json`;
 //! - [`report`] and [`plots`]: `report.md` and the PNG figures; [`output`] writes them;
 //!   [`compare`]: the built-in vs SUMO section (another run's `summary.json` beside this one);
 //! - [`soak`]: many seeds with randomised demand, yielding share and sensor noise
@@ -25,28 +23,25 @@
 //! Nothing reads a clock or iterates a hash map: the same seeds give the same bytes.
 #![warn(missing_docs)]
 
-pub mod calibration;
 pub mod compare;
-pub mod controller;
 pub mod error;
-pub mod metrics;
-pub mod monitor;
-pub mod observe;
 pub mod output;
 pub mod parallel;
-pub mod perturb;
 pub mod plots;
 pub mod report;
 pub mod result;
-pub mod run;
 pub mod soak;
 pub mod soak_report;
-pub mod source;
-pub mod spec;
 pub mod trace;
+
+/// One run's modules live in `riskmerge_run`; re-exported so the harness reads as one API.
+pub use riskmerge_run::{
+    calibration, controller, metrics, monitor, observe, perturb, run, source, spec,
+};
 
 pub use error::ExperimentError;
 pub use parallel::{Experiment, run_experiment, specs};
 pub use result::{Aggregate, RunResult, Summary};
-pub use run::{run_one, run_perturbed};
-pub use spec::{ExperimentConfig, PerceptionKind, RunSpec, Strategy};
+pub use riskmerge_run::{
+    ExperimentConfig, PerceptionKind, RunSpec, Strategy, run_one, run_perturbed,
+};

@@ -83,7 +83,12 @@ pub fn run_experiment(
         }
     }
     conditions.sort_by_key(|c| crate::spec::condition_rank(*c));
-    let calibrations = pool(&conditions, jobs, &|c| calibrate(*c, cfg), &|_| {})?;
+    let calibrations = pool(
+        &conditions,
+        jobs,
+        &|c| calibrate(*c, cfg).map_err(Into::into),
+        &|_| {},
+    )?;
     let gaps: Vec<(Condition, CriticalGaps)> =
         calibrations.iter().map(|c| (c.condition, c.gaps)).collect();
     let gaps_of = |c: Condition| gaps.iter().find(|(k, _)| *k == c).map(|(_, g)| *g);
@@ -94,7 +99,7 @@ pub fn run_experiment(
             let g = (s.kind == ScenarioKind::Merge)
                 .then(|| gaps_of(s.condition))
                 .flatten();
-            run_one(s, cfg, g)
+            run_one(s, cfg, g).map_err(Into::into)
         },
         on_run,
     )?;

@@ -241,10 +241,11 @@ pub fn run_soak(
         .iter()
         .find(|s| !s.fits(ScenarioKind::Merge))
     {
-        return Err(ExperimentError::StrategyMismatch {
+        return Err(riskmerge_run::RunError::StrategyMismatch {
             strategy: s.name(),
             scenario: "merge",
-        });
+        }
+        .into());
     }
     let items = soak_items(settings);
     let gap = settings
@@ -258,7 +259,12 @@ pub fn run_soak(
         }
     }
     conditions.sort_by_key(|c| condition_rank(*c));
-    let calibrations = pool(&conditions, jobs, &|c| calibrate(*c, &cfg), &|_| {})?;
+    let calibrations = pool(
+        &conditions,
+        jobs,
+        &|c| calibrate(*c, &cfg).map_err(Into::into),
+        &|_| {},
+    )?;
     let gaps: Vec<(Condition, CriticalGaps)> =
         calibrations.iter().map(|c| (c.condition, c.gaps)).collect();
     let gaps_of = |c: Condition| gaps.iter().find(|(k, _)| *k == c).map(|(_, g)| *g);

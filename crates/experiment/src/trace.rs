@@ -54,7 +54,7 @@ impl Stack {
         cfg: &crate::spec::ExperimentConfig,
         sim: &Sim,
         gaps: Option<riskmerge_planner::config::CriticalGaps>,
-    ) -> Result<Self, crate::error::ExperimentError> {
+    ) -> Result<Self, riskmerge_run::RunError> {
         let pcfg = crate::run::planner_config(spec, &cfg.planner, &sim.mission())?;
         let mut planner = riskmerge_planner::stage::PlannerStage::new(
             pcfg,

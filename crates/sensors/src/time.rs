@@ -1,31 +1,8 @@
 //! Simulation time ↔ `builtin_interfaces/Time`, and per-sensor publishing schedules.
 
-use riskmerge_msgs::builtin_interfaces::msg::Time;
-
-/// Seconds → ROS time (rounded to the nanosecond; clamped to the `int32` seconds range;
-/// non-finite → 0).
-pub fn to_ros_time(t: f64) -> Time {
-    if !t.is_finite() {
-        return Time::default();
-    }
-    let t = t.clamp(f64::from(i32::MIN), f64::from(i32::MAX));
-    let mut sec = t.floor();
-    let mut nanosec = ((t - sec) * 1e9).round();
-    if nanosec >= 1e9 {
-        sec += 1.0;
-        nanosec -= 1e9;
-    }
-    // Both are integral and in range after the clamps.
-    Time {
-        sec: sec as i32,
-        nanosec: nanosec as u32,
-    }
-}
-
-/// ROS time → seconds.
-pub fn from_ros_time(t: &Time) -> f64 {
-    f64::from(t.sec) + f64::from(t.nanosec) * 1e-9
-}
+/// Seconds ↔ ROS time: the one conversion of `riskmerge_msgs::time` (rounded to the
+/// nanosecond; clamped to the `int32` seconds range; non-finite → 0).
+pub use riskmerge_msgs::time::{from_sec as to_ros_time, to_sec as from_ros_time};
 
 /// When a sensor publishes: at `phase + n / rate` for n = 0, 1, 2, … — at the first
 /// simulation step whose time reaches the instant (the stamp is that step's time). When

@@ -12,7 +12,8 @@
 //! Every type implements [`RosMessage`] (names, schema, hash); [`to_cdr`] / [`from_cdr`] encode
 //! and decode with the 4-byte encapsulation header (XCDR1, little endian), using the same
 //! `cdr-encoding` version as rustdds, so the bytes are those ros2-client puts on the wire.
-//! [`all_types`] lists every type for recorders and tests. With the `ros2` feature each type
+//! [`all_types`] lists every type for recorders and tests. [`time`] is the one seconds ↔
+//! `builtin_interfaces/Time` conversion. With the `ros2` feature each type
 //! also implements `ros2_client::Message`.
 
 #![warn(missing_docs)]
@@ -21,6 +22,7 @@ mod cdr;
 mod registry;
 pub mod samples;
 mod support;
+pub mod time;
 
 pub use cdr::{CDR_BE_HEADER, CDR_LE_HEADER, CdrError, from_cdr, to_cdr, try_to_cdr};
 pub use registry::{TypeInfo, TypeVisitor, all_types, find_type};

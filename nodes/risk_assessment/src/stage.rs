@@ -19,7 +19,6 @@
 //! The message's stamp is the perception stamp it was computed from; `cycle` counts the
 //! stage's steps from 0.
 
-use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::riskmerge_msgs::msg::{
     MergeRisk, PerceivedVehicle, SideRisk as SideRiskMsg, Surroundings,
 };
@@ -32,28 +31,9 @@ use crate::posterior::PosteriorRule;
 use crate::prior::{MergeLagInputs, MergeLeadInputs};
 use crate::ttc::ttc_case;
 
-/// Nanoseconds per second.
-const NANOS: i64 = 1_000_000_000;
-
-/// A time in seconds as a ROS `builtin_interfaces/Time` (rounded to the nanosecond).
-pub fn sec_to_stamp(t: f64) -> Time {
-    let ns = (t * 1e9).round();
-    // Clamp into the i32-seconds range ROS time can express; finite by construction.
-    let ns = if ns.is_finite() {
-        ns.clamp(i32::MIN as f64 * 1e9, i32::MAX as f64 * 1e9) as i64
-    } else {
-        0
-    };
-    Time {
-        sec: ns.div_euclid(NANOS) as i32,
-        nanosec: ns.rem_euclid(NANOS) as u32,
-    }
-}
-
-/// A ROS time in seconds.
-pub fn stamp_to_sec(t: &Time) -> f64 {
-    f64::from(t.sec) + f64::from(t.nanosec) * 1e-9
-}
+/// Seconds ↔ stamps: the one conversion of `riskmerge_msgs::time`, under the names the
+/// stages use.
+pub use riskmerge_msgs::time::{from_sec as sec_to_stamp, to_sec as stamp_to_sec};
 
 /// The risk node's stage: the models of a config and the cycle counter.
 #[derive(Debug, Clone)]

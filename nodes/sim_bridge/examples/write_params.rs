@@ -11,7 +11,10 @@ const HEADER: &str = "\
 ";
 
 fn main() {
-    match riskmerge_params::to_param_yaml("sim_bridge", &riskmerge_sim_bridge::ScenarioConfig::default()) {
+    match riskmerge_params::to_param_yaml(
+        "sim_bridge",
+        &riskmerge_sim_bridge::ScenarioConfig::default(),
+    ) {
         Ok(text) => print!("{HEADER}{text}"),
         Err(e) => {
             eprintln!("{e}");

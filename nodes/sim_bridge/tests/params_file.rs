@@ -13,9 +13,11 @@ fn param_file_matches_defaults() {
         .filter(|l| !l.trim_start().starts_with('#'))
         .map(|l| format!("{l}\n"))
         .collect();
-    let want =
-        riskmerge_params::to_param_yaml("sim_bridge", &riskmerge_sim_bridge::ScenarioConfig::default())
-            .unwrap_or_else(|e| panic!("{e}"));
+    let want = riskmerge_params::to_param_yaml(
+        "sim_bridge",
+        &riskmerge_sim_bridge::ScenarioConfig::default(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
         body, want,
         "regenerate with `cargo run -p riskmerge_sim_bridge --example write_params`"

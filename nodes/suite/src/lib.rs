@@ -21,11 +21,9 @@
 //!   new input with the newest of their other inputs.
 //!
 //! Modules: [`topics`] (names and QoS), [`suite_params`] (parameter loading and the shared
-//! `suite.*` parameters), [`gaps`] (the gap strategies' critical gaps, calibrated as
-//! `riskmerge experiment` does), [`planning`] (the run's planner configuration),
+//! `suite.*` parameters), [`planning`] (the run's planner configuration),
 //! [`lane_change_risk`] (the risk node's `/risk/lane_change`), [`wait`] (blocking waits on
-//! several subscriptions with a timeout), [`lockstep`] (stamp bookkeeping), [`monitor`]
-//! (the run's metrics in `sim_bridge`, as the experiment runner computes them),
+//! several subscriptions with a timeout), [`lockstep`] (stamp bookkeeping),
 //! [`boundary`] (plausibility of a `Surroundings` at the reading nodes' boundary),
 //! [`watchdog`] (node liveness from `/diagnostics`, in `sim_bridge`), [`faults`] (the
 //! `fault_injector` relay's fault schedule).
@@ -33,10 +31,8 @@
 
 pub mod boundary;
 pub mod faults;
-pub mod gaps;
 pub mod lane_change_risk;
 pub mod lockstep;
-pub mod monitor;
 pub mod planning;
 pub mod runtime;
 pub mod suite_params;

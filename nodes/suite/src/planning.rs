@@ -2,11 +2,11 @@
 //! which evaluates the lane-change stages with the same configuration).
 
 use riskmerge_control::ControllerConfig;
-use riskmerge_experiment::RunSpec;
-use riskmerge_experiment::run::planner_config;
 use riskmerge_params::RosArgs;
 use riskmerge_planner::PlannerConfig;
 use riskmerge_planner::stage::StageConfig;
+use riskmerge_run::RunSpec;
+use riskmerge_run::run::planner_config;
 use riskmerge_sim_bridge::{EgoMission, ScenarioConfig};
 
 use crate::runtime::Fail;
@@ -26,7 +26,7 @@ pub fn scenario(ros_args: &RosArgs, suite: &SuiteParams) -> Result<ScenarioConfi
 }
 
 /// The planner configuration of the run (`base` with the suite's scenario, strategy and
-/// mission lanes, as `riskmerge_experiment::run::planner_config` sets them) and the stage
+/// mission lanes, as `riskmerge_run::planner_config` sets them) and the stage
 /// configuration (AV length from the controller parameters, label, seed).
 pub fn planner_setup(
     ros_args: &RosArgs,
@@ -54,7 +54,7 @@ pub fn planner_setup(
     let cfg = planner_config(&spec, base, &mission).map_err(|e| Fail(2, e.to_string()))?;
     let stage = StageConfig {
         ego_length_m: controller.vehicle.length,
-        neighbour_length_m: riskmerge_experiment::ExperimentConfig::default().neighbour_length_m,
+        neighbour_length_m: riskmerge_run::ExperimentConfig::default().neighbour_length_m,
         scenario_label: suite.label(),
         seed: suite.seed,
     };

@@ -8,12 +8,12 @@
 //! node's config (which denies unknown keys), so a misspelt key is still an error naming
 //! its file and line.
 
-use riskmerge_experiment::{PerceptionKind, Strategy};
 use riskmerge_params::{
     Checker, NodeConfig, Origin, ParamError, ParamFile, ParamSet, ParamSource, ParamValue, Range,
     RosArgs, from_params,
 };
 use riskmerge_ros::NodeHandle;
+use riskmerge_run::{PerceptionKind, Strategy};
 use riskmerge_sim_bridge::{Condition, ScenarioKind};
 use serde::{Deserialize, Serialize};
 
@@ -118,7 +118,7 @@ impl SuiteParams {
 
     /// `ManeuverEvent.scenario` label, as the experiment runner writes it.
     pub fn label(&self) -> String {
-        riskmerge_experiment::RunSpec {
+        riskmerge_run::RunSpec {
             kind: self.scenario,
             condition: self.condition,
             strategy: self.strategy,
@@ -140,7 +140,7 @@ pub struct Loaded<C> {
 }
 
 /// Removes the keys under `group.` from `set` and returns them without the prefix.
-fn take_group(set: &mut ParamSet, group: &str) -> ParamSet {
+pub fn take_group(set: &mut ParamSet, group: &str) -> ParamSet {
     let prefix = format!("{group}.");
     let keys: Vec<String> = set
         .iter()
@@ -158,7 +158,7 @@ fn take_group(set: &mut ParamSet, group: &str) -> ParamSet {
 
 /// The parameters the command line gives `fqn`: defaults (`defaults` = parameter-file text
 /// and its name, entries for `/<default_node>`), then files and `-p`.
-fn merged(
+pub fn merged(
     ros_args: &RosArgs,
     fqn: &str,
     node: &str,

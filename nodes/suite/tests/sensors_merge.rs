@@ -1,6 +1,6 @@
 //! Sensors mode closed loop: the AV drives on perception's estimates from the noisy raw
 //! sensors (two lane cameras, four radars, GPS, odometry; never ground truth) through the
-//! same risk, planner and controller stages the nodes run (`riskmerge_experiment::run_one`
+//! same risk, planner and controller stages the nodes run (`riskmerge_run::run_one`
 //! with `PerceptionKind::Sensors`), and must merge without leaving the road or hitting a
 //! vehicle, on several traffic and sensor-noise seeds.
 //!
@@ -10,7 +10,7 @@
 //! held for up to 50 ms and lagged by smoothing, and on a first lateral estimate up to a
 //! metre off.
 
-use riskmerge_experiment::{ExperimentConfig, PerceptionKind, RunSpec, Strategy, run_one};
+use riskmerge_run::{ExperimentConfig, PerceptionKind, RunSpec, Strategy, run_one};
 use riskmerge_sim_bridge::{Condition, ScenarioKind};
 
 #[test]

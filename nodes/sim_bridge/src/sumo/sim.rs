@@ -143,9 +143,10 @@ impl SumoSim {
             if !p.is_file() {
                 return Err(SumoError::NetworkFile {
                     path: p.clone(),
-                    reason: "missing: generate it with `cargo run -p riskmerge_sim_bridge --example \
+                    reason:
+                        "missing: generate it with `cargo run -p riskmerge_sim_bridge --example \
                              gen_sumo`"
-                        .to_string(),
+                            .to_string(),
                 });
             }
         }

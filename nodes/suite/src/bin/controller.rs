@@ -1,7 +1,7 @@
 //! `controller`: `/perception/surroundings` + `/planner/state` -> `/control/command`
 //! (`ackermann_msgs/AckermannDriveStamped`: acceleration, steering angle, speed one step
 //! ahead), with the IDM + lateral MPC controller stage of the in-process runner
-//! (`riskmerge_experiment::controller::ControllerStage`, on `riskmerge_control`).
+//! (`riskmerge_run::controller::ControllerStage`, on `riskmerge_control`).
 //!
 //! Lockstep: the command of stamp t_k is computed once both inputs stamped t_k are there.
 //! Real time: every new `Surroundings` gives a command with the newest planner state.
@@ -15,10 +15,13 @@
 use std::time::Duration;
 
 use riskmerge_control::ControllerConfig;
-use riskmerge_experiment::controller::ControllerStage;
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
+use riskmerge_perception::OUTPUT_FRAME_ID;
+use riskmerge_ros::{RosTime, setup_node};
+use riskmerge_run::controller::ControllerStage;
+use riskmerge_sim_bridge::ScenarioConfig;
 use riskmerge_suite::boundary::check_surroundings;
 use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
 use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
@@ -27,9 +30,6 @@ use riskmerge_suite::suite_params::{
 };
 use riskmerge_suite::topics;
 use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_perception::OUTPUT_FRAME_ID;
-use riskmerge_ros::{RosTime, setup_node};
-use riskmerge_sim_bridge::ScenarioConfig;
 
 /// The planner state the controller uses when the planner is silent: keep the lane,
 /// decelerate comfortably.

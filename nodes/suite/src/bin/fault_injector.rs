@@ -16,6 +16,7 @@
 
 use std::time::{Duration, Instant};
 
+use riskmerge_ros::{Check, Clock, Diagnostics, NodeSetup, RawPublisher, Throttle, setup_node};
 use riskmerge_suite::faults::{
     DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME, FaultConfig, FaultCounters, FaultMode, FaultRelay,
     Phase,
@@ -23,7 +24,6 @@ use riskmerge_suite::faults::{
 use riskmerge_suite::runtime::{Fail, exit_with};
 use riskmerge_suite::suite_params::load;
 use riskmerge_suite::topics;
-use riskmerge_ros::{Check, Clock, Diagnostics, NodeSetup, RawPublisher, Throttle, setup_node};
 
 /// Poll period of the input and the clock.
 const TICK: Duration = Duration::from_millis(2);

@@ -20,14 +20,14 @@ use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{LaneMarking, Surroundings};
 use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
+use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
+use riskmerge_ros::{Check, RosSubscription, setup_node};
+use riskmerge_sim_bridge::{Road, ScenarioConfig};
 use riskmerge_suite::lockstep::{Progress, Seen, stamp_ns};
 use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
 use riskmerge_suite::suite_params::{generated_defaults, load, load_embedded};
 use riskmerge_suite::topics;
 use riskmerge_suite::wait::{Ticker, Woke, wait_one};
-use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
-use riskmerge_ros::{Check, RosSubscription, setup_node};
-use riskmerge_sim_bridge::{Road, ScenarioConfig};
 use serde::de::DeserializeOwned;
 
 fn drain<T: DeserializeOwned + 'static>(
@@ -71,7 +71,7 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     sim.kind = suite.scenario;
     let (_, target_lane) = suite.mission_lanes(&sim);
     // The map of the scenario's road, as the in-process runner sets it
-    // (`riskmerge_experiment::source::Sensors`): lane width, rightmost lane, merge end.
+    // (`riskmerge_run::source::Sensors`): lane width, rightmost lane, merge end.
     let mut cfg = loaded.config;
     let road = Road::new(&sim);
     cfg.map.lane_width_m = road.lane_width;

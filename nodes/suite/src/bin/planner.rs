@@ -4,9 +4,9 @@
 //! `risk_assessment` (`/risk/lane_change`, see `riskmerge_suite::lane_change_risk`).
 //!
 //! The scenario, strategy and mission lanes come from the shared `suite.*` parameters
-//! (`riskmerge_experiment::run::planner_config`, as in the runner). The `gap50` / `gap85`
+//! (`riskmerge_run::planner_config`, as in the runner). The `gap50` / `gap85`
 //! merge strategies get their critical gaps from the calibration pass of
-//! `riskmerge experiment` (`riskmerge_suite::gaps`), run at start-up before the node's
+//! `riskmerge experiment` (`riskmerge_run::calibration::calibration_for`), run at start-up before the node's
 //! writers appear.
 //!
 //! Lockstep: the cycle of stamp t_k runs once both inputs stamped t_k are there (if the
@@ -18,18 +18,17 @@
 use std::time::{Duration, Instant};
 
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, MergeRisk, PlannerState, Surroundings};
+use riskmerge_planner::PlannerConfig;
+use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+use riskmerge_planner::stage::{PlannerStage, StageOutput};
+use riskmerge_ros::{RosPublisher, setup_node};
 use riskmerge_suite::boundary::{check_surroundings, unknown};
-use riskmerge_suite::gaps::calibration_for;
 use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
 use riskmerge_suite::planning::{planner_setup, scenario};
 use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
 use riskmerge_suite::suite_params::{ClockMode, load};
 use riskmerge_suite::topics;
 use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_planner::PlannerConfig;
-use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
-use riskmerge_planner::stage::{PlannerStage, StageOutput};
-use riskmerge_ros::{RosPublisher, setup_node};
 
 struct Outputs {
     state: RosPublisher<PlannerState>,
@@ -78,8 +77,14 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     // runs (before any writer exists, so sim_bridge starts once they are set).
     let sim = scenario(&ns.ros_args, &suite)?;
     let started = Instant::now();
-    if let Some(c) =
-        calibration_for(&suite, &sim).map_err(|e| Fail(1, format!("critical gaps: {e}")))?
+    if let Some(c) = riskmerge_run::calibration::calibration_for(
+        suite.scenario,
+        suite.condition,
+        suite.strategy,
+        sim.backend,
+        &sim.sumo,
+    )
+    .map_err(|e| Fail(1, format!("critical gaps: {e}")))?
     {
         log::info!(
             "critical gaps of {} from {} human merges (seed {}, {:.0} s, {:.1} s wall): gap50 lead {:.2} m lag {:.2} m, gap85 lead {:.2} m lag {:.2} m",
@@ -112,7 +117,7 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     log::info!(
         "{} ready: {} {} strategy {} ({:?})",
         node.fully_qualified_name(),
-        riskmerge_experiment::spec::scenario_name(suite.scenario),
+        riskmerge_run::spec::scenario_name(suite.scenario),
         suite.condition.name(),
         suite.strategy.name(),
         suite.clock_mode

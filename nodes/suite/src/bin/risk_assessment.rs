@@ -19,6 +19,11 @@
 use std::time::Duration;
 
 use riskmerge_msgs::riskmerge_msgs::msg::{LaneChangeRisk, MergeRisk, Surroundings};
+use riskmerge_planner::PlannerConfig;
+use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_risk_assessment::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+use riskmerge_risk_assessment::stage::RiskStage;
+use riskmerge_ros::setup_node;
 use riskmerge_suite::boundary::check_surroundings;
 use riskmerge_suite::lane_change_risk::LaneChangeRiskStage;
 use riskmerge_suite::lockstep::{Progress, Seen, stamp_ns};
@@ -27,11 +32,6 @@ use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
 use riskmerge_suite::suite_params::{load, load_embedded};
 use riskmerge_suite::topics;
 use riskmerge_suite::wait::{Ticker, Woke, wait_one};
-use riskmerge_planner::PlannerConfig;
-use riskmerge_risk_assessment::RiskConfig;
-use riskmerge_risk_assessment::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
-use riskmerge_risk_assessment::stage::RiskStage;
-use riskmerge_ros::setup_node;
 
 fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     let loaded = load::<RiskConfig>(

@@ -1,12 +1,18 @@
 //! `sim_bridge`: the traffic simulator as a ROS 2 node.
 //!
 //! Publishes `/clock`, `/sim/ground_truth` (`TrafficState`, evaluation only), `/sim/events`
-//! and, per `suite.perception`, either the AV's raw sensors (`riskmerge_sensors`: two lane
-//! cameras, four radars, GPS, odometry) or the exact ground-truth `Surroundings` the
-//! in-process runner uses; applies `/control/command`. Clock modes (`suite.clock_mode`):
+//! and, per its parameter `perception`, either the AV's raw sensors (`riskmerge_sensors`:
+//! two lane cameras, four radars, GPS, odometry) or the exact ground-truth `Surroundings`
+//! the in-process runner uses; applies `/control/command`. Clock modes (`suite.clock_mode`):
 //! `lockstep` (step k advances once `/control/command` and `/planner/state` stamped t_k have
-//! arrived; resend after `suite.resend_s`, give up after `suite.step_timeout_s`) and
-//! `realtime` (`suite.rate_hz` on the wall clock; missed steps counted).
+//! arrived, [`step`]) and `realtime` (`suite.rate_hz` on the wall clock; missed steps
+//! counted).
+//!
+//! The binary is wiring: [`params`] (its own parameters only), [`peers`] (start-up),
+//! [`step`] (the lockstep protocol), [`outputs`] (the messages of a step); the run's
+//! measurements and summary are `riskmerge_run`'s `RunMonitor` and `summary_json`, the same
+//! code `riskmerge run` (the in-process run) prints, and the node watchdog is
+//! `riskmerge_suite::watchdog`.
 //!
 //! The traffic comes from the backend of parameter `backend` (`builtin`, the default, or
 //! `sumo`: Eclipse SUMO as a child process over TraCI, parameters `sumo.*`), opened in the
@@ -14,183 +20,45 @@
 //! interrupted (SIGINT / SIGTERM end the loop, the backend is dropped) and, through
 //! `PR_SET_PDEATHSIG`, when the node dies without unwinding.
 //!
-//! At the end it prints the run summary (JSON, one line, on stdout) computed as the
-//! experiment runner computes it. `sim_bridge --in-process [--ros-args ...]` runs the same
-//! scenario through `riskmerge_experiment::run_one` in this process instead (no DDS) and
-//! prints the same summary, for comparison.
+//! At the end it prints the run summary (JSON, one line, on stdout).
 //!
 //! Exit status: 0 the scenario ran to its end, 1 run-time failure (timeout, DDS), 2
 //! configuration error.
 
 mod outputs;
+mod params;
+mod peers;
+mod step;
 
 use outputs::Outputs;
+use params::{Setup, check_map, configure_for};
+use step::{Answer, Answers, await_step};
 
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
-use riskmerge_control::ControllerConfig;
-use riskmerge_experiment::source::GroundTruth;
-use riskmerge_experiment::{ExperimentConfig, PerceptionKind, RunSpec};
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::diagnostic_msgs::msg::DiagnosticArray;
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
-use riskmerge_suite::lockstep::stamp_ns;
-use riskmerge_suite::monitor::{RunMonitor, summary_json};
-use riskmerge_suite::runtime::Fail;
-use riskmerge_suite::suite_params::{
-    ClockMode, Loaded, SuiteParams, generated_defaults, load, load_embedded,
-};
-use riskmerge_suite::topics;
-use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_suite::watchdog::NodeWatch;
-use riskmerge_planner::PlannerConfig;
-use riskmerge_risk_assessment::RiskConfig;
-use riskmerge_risk_assessment::stage::sec_to_stamp;
+use riskmerge_msgs::time::{from_sec, to_nanos};
 use riskmerge_ros::{
     Check, Diagnostics, NodeHandle, Rate, RosSubscription, RosTime, Shutdown, Throttle, Tick,
     setup_node,
 };
-use riskmerge_sensors::SensorsConfig;
-use riskmerge_sim_bridge::{EgoCommand, ScenarioConfig, StepOutcome, open_backend};
-
-/// Everything the node is configured with.
-struct Setup {
-    sim: ScenarioConfig,
-    suite: SuiteParams,
-    exp: ExperimentConfig,
-    sensors: SensorsConfig,
-}
-
-fn spec(s: &SuiteParams) -> RunSpec {
-    RunSpec {
-        kind: s.scenario,
-        condition: s.condition,
-        strategy: s.strategy,
-        seed: s.seed,
-    }
-}
-
-fn configure(node: &NodeHandle, ros_args: &riskmerge_params::RosArgs) -> Result<Setup, Fail> {
-    let defaults = (
-        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
-        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
-    );
-    let Loaded {
-        config: mut sim,
-        suite,
-        ..
-    } = load::<ScenarioConfig>(node, ros_args, defaults)?;
-    // The shared suite parameters choose the scenario for every node.
-    sim.kind = suite.scenario;
-    sim.condition = suite.condition;
-    let risk = load_embedded::<RiskConfig>(
-        ros_args,
-        (
-            riskmerge_risk_assessment::config::DEFAULT_PARAM_FILE,
-            riskmerge_risk_assessment::config::DEFAULT_PARAM_FILE_NAME,
-        ),
-    )?;
-    let planner = load_embedded::<PlannerConfig>(
-        ros_args,
-        (
-            riskmerge_planner::config::DEFAULT_PARAM_FILE,
-            riskmerge_planner::config::DEFAULT_PARAM_FILE_NAME,
-        ),
-    )?;
-    let controller_text = generated_defaults::<ControllerConfig>()?;
-    let controller = load_embedded::<ControllerConfig>(
-        ros_args,
-        (&controller_text, "<ControllerConfig::default()>"),
-    )?;
-    let sensors_text = generated_defaults::<SensorsConfig>()?;
-    let sensors =
-        load_embedded::<SensorsConfig>(ros_args, (&sensors_text, "<SensorsConfig::default()>"))?;
-    let exp = ExperimentConfig {
-        risk,
-        planner,
-        controller,
-        perception: suite.perception,
-        warm_up_s: Some(sim.warm_up_s),
-        max_run_s: Some(sim.max_run_s),
-        backend: sim.backend,
-        sumo: sim.sumo.clone(),
-        ..ExperimentConfig::default()
-    };
-    Ok(Setup {
-        sim,
-        suite,
-        exp,
-        sensors,
-    })
-}
+use riskmerge_run::monitor::{RunMonitor, summary_json};
+use riskmerge_run::source::GroundTruth;
+use riskmerge_sim_bridge::{EgoCommand, StepOutcome, open_backend};
+use riskmerge_suite::runtime::Fail;
+use riskmerge_suite::suite_params::ClockMode;
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::Ticker;
+use riskmerge_suite::watchdog::NodeWatch;
 
 /// Inputs from the other nodes.
 struct Inputs {
     command: RosSubscription<AckermannDriveStamped>,
     state: RosSubscription<PlannerState>,
     events: RosSubscription<ManeuverEvent>,
-}
-
-/// Waits until the other nodes are discovered.
-fn wait_for_peers(node: &NodeHandle, suite: &SuiteParams, shutdown: &Shutdown) -> Result<(), Fail> {
-    let timeout = Duration::from_secs_f64(suite.start_timeout_s);
-    let resolve = |t: &str| node.resolve_topic(t);
-    let command = resolve(topics::COMMAND)?;
-    let state = resolve(topics::PLANNER_STATE)?;
-    let events = resolve(topics::PLANNER_EVENTS)?;
-    let (input_topic, readers) = match suite.perception {
-        // risk_assessment, planner and controller read the surroundings.
-        PerceptionKind::GroundTruth => (resolve(topics::SURROUNDINGS)?, 3),
-        PerceptionKind::Sensors => (resolve(topics::GPS)?, 1),
-    };
-    let mut ok = node.wait_until(|n| n.publisher_count(&command), 1, timeout, shutdown)
-        && node.wait_until(|n| n.publisher_count(&state), 1, timeout, shutdown)
-        && node.wait_until(|n| n.publisher_count(&events), 1, timeout, shutdown)
-        && node.wait_until(
-            |n| n.subscription_count(&input_topic),
-            readers,
-            timeout,
-            shutdown,
-        );
-    if ok && suite.record {
-        // Readers besides the suite's own: the recorder's (it subscribes as it discovers).
-        let mut wanted = vec![
-            (resolve(topics::GROUND_TRUTH)?, 1),
-            (resolve(topics::SIM_EVENTS)?, 1),
-            (command.clone(), 1),
-            (events.clone(), 1),
-            (resolve(topics::MERGE_RISK)?, 2),
-            (state.clone(), 2),
-            (resolve(riskmerge_ros::clock::CLOCK_TOPIC)?, 1),
-        ];
-        if suite.perception == PerceptionKind::GroundTruth {
-            wanted.push((input_topic.clone(), readers + 1));
-        }
-        for (topic, n) in &wanted {
-            ok = ok && node.wait_until(|h| h.subscription_count(topic), *n, timeout, shutdown);
-        }
-        if !ok {
-            return Err(Fail(
-                1,
-                format!(
-                    "suite.record is true but the recorder did not subscribe to every topic within {} s",
-                    suite.start_timeout_s
-                ),
-            ));
-        }
-    }
-    if ok || shutdown.is_requested() {
-        Ok(())
-    } else {
-        Err(Fail(
-            1,
-            format!(
-                "the other nodes were not discovered within {} s (need writers of {command}, {state}, {events} and {readers} reader(s) of {input_topic})",
-                suite.start_timeout_s
-            ),
-        ))
-    }
 }
 
 /// Takes every waiting sample of `sub` into `into`.
@@ -233,8 +101,10 @@ fn run(
     shutdown: &Shutdown,
 ) -> Result<serde_json::Value, Fail> {
     let suite = &setup.suite;
-    let mut sim = open_backend(setup.sim.backend, &setup.sim, suite.seed, &setup.sim.sumo)
-        .map_err(|e| {
+    let run = &setup.run;
+    let spec = setup.spec();
+    let mut sim =
+        open_backend(setup.sim.backend, &setup.sim, run.seed, &setup.sim.sumo).map_err(|e| {
             Fail(
                 2,
                 format!("traffic backend `{}`: {e}", setup.sim.backend.name()),
@@ -248,6 +118,9 @@ fn run(
         ),
         None => log::info!("traffic backend {}", sim.kind().name()),
     }
+    if let Some(map) = &setup.map {
+        check_map(&node.fully_qualified_name(), map, sim.road())?;
+    }
     let mission = sim.mission();
     let mut out = Outputs::new(node, setup)?;
     let inputs = Inputs {
@@ -260,11 +133,11 @@ fn run(
         riskmerge_ros::qos::diagnostics(),
     )?;
     let mut watch = NodeWatch::new(
-        Duration::from_secs_f64(suite.node_silence_s),
+        Duration::from_secs_f64(run.node_silence_s),
         node.name().to_owned(),
     );
     let mut diagnostics = Diagnostics::new(node)?;
-    let mut monitor = RunMonitor::new(spec(suite), &setup.exp, &setup.sim, &mission);
+    let mut monitor = RunMonitor::new(spec, &run.monitor, setup.sim.dt, &mission);
     let mut source = GroundTruth;
     let mut ticker = Ticker::new(Duration::from_millis(20));
     let mut throttle = Throttle::new(Duration::from_secs(1));
@@ -272,20 +145,32 @@ fn run(
     log::info!(
         "{}: {} {} strategy {} seed {} ({:?}, {:?} perception); waiting for the other nodes",
         node.fully_qualified_name(),
-        riskmerge_experiment::spec::scenario_name(suite.scenario),
-        suite.condition.name(),
-        suite.strategy.name(),
-        suite.seed,
+        riskmerge_run::spec::scenario_name(spec.kind),
+        spec.condition.name(),
+        spec.strategy.name(),
+        spec.seed,
         suite.clock_mode,
-        suite.perception
+        run.perception
     );
-    wait_for_peers(node, suite, shutdown)?;
+    peers::wait_for_peers(
+        node,
+        run.perception,
+        run.record,
+        run.start_timeout_s,
+        shutdown,
+    )?;
     out.event(
         sim.as_ref(),
-        suite,
+        &spec,
         ManeuverEvent::EVENT_SCENARIO_START,
         String::new(),
     )?;
+    let answers = Answers {
+        command: &inputs.command,
+        state: &inputs.state,
+        resend_s: run.resend_s,
+        step_timeout_s: run.step_timeout_s,
+    };
     let wall0 = Instant::now();
     let mut rate = Rate::from_hz(suite.rate_hz, wall0);
     let mut step: u64 = 0;
@@ -301,51 +186,24 @@ fn run(
             break false;
         }
         let now = sim.time();
-        let ros_now = RosTime::from_nanos(stamp_ns(&sec_to_stamp(now)));
+        let ros_now = RosTime::from_nanos(to_nanos(&from_sec(now)));
         let msgs = out.build(sim.as_ref(), step, &mut source)?;
         out.publish(&msgs, ros_now)?;
         match suite.clock_mode {
             ClockMode::Lockstep => {
-                let k = ros_now.nanos();
-                let started = Instant::now();
-                let mut sent = started;
-                let (mut cmd, mut state) = (None, None);
-                while cmd.is_none() || state.is_none() {
-                    match wait_two(&inputs.command, &inputs.state, &mut ticker, shutdown) {
-                        Woke::First(Ok((c, _))) if stamp_ns(&c.header.stamp) == k => cmd = Some(c),
-                        Woke::Second(Ok((s, _))) if stamp_ns(&s.header.stamp) == k => {
-                            state = Some(s)
-                        }
-                        Woke::First(Ok(_)) | Woke::Second(Ok(_)) => {}
-                        Woke::First(Err(e)) | Woke::Second(Err(e)) => {
-                            counters.malformed += 1;
-                            throttle.warn("sim_bridge", "input", Instant::now(), &e.to_string());
-                        }
-                        Woke::Shutdown => break,
-                        Woke::Tick => {
-                            if started.elapsed().as_secs_f64() > suite.step_timeout_s {
-                                let missing = match (&cmd, &state) {
-                                    (None, None) => "/control/command and /planner/state",
-                                    (None, Some(_)) => "/control/command",
-                                    _ => "/planner/state",
-                                };
-                                return Err(Fail(
-                                    1,
-                                    format!(
-                                        "lockstep: step {step} (t = {now:.2} s) not answered within {} s: no {missing} stamped {}",
-                                        suite.step_timeout_s, ros_now
-                                    ),
-                                ));
-                            }
-                            if sent.elapsed().as_secs_f64() > suite.resend_s {
-                                out.publish(&msgs, ros_now)?;
-                                counters.resends += 1;
-                                sent = Instant::now();
-                            }
-                        }
-                    }
-                }
-                let (Some(c), Some(s)) = (cmd, state) else {
+                let answer = await_step(
+                    &answers,
+                    ros_now,
+                    step,
+                    now,
+                    &mut ticker,
+                    &mut throttle,
+                    shutdown,
+                    &mut || out.publish(&msgs, ros_now),
+                    &mut counters.malformed,
+                    &mut counters.resends,
+                )?;
+                let Answer::Both(c, s) = answer else {
                     continue; // shutdown: the loop head ends the run
                 };
                 last_state = s.state;
@@ -426,7 +284,7 @@ fn run(
                 _ => None,
             };
             if let Some(code) = code {
-                out.event(sim.as_ref(), suite, code, format!("{outcome:?}"))?;
+                out.event(sim.as_ref(), &spec, code, format!("{outcome:?}"))?;
             }
             break true;
         }
@@ -449,7 +307,7 @@ fn run(
     let result = monitor.finish(sim.as_ref(), last_state, step);
     out.event(
         sim.as_ref(),
-        suite,
+        &spec,
         ManeuverEvent::EVENT_SCENARIO_END,
         result.detail.outcome.clone(),
     )?;
@@ -468,7 +326,7 @@ fn run(
     summary["backend"] = serde_json::json!(sim.kind().name());
     summary["silent_nodes"] = serde_json::json!(watch.ever_silent());
     // Let the last events and diagnostics reach the recorder before the participant goes.
-    diagnostics.publish_now(RosTime::from_nanos(stamp_ns(&sec_to_stamp(sim.time()))))?;
+    diagnostics.publish_now(RosTime::from_nanos(to_nanos(&from_sec(sim.time()))))?;
     shutdown.wait_timeout(Duration::from_millis(200));
     if !ended {
         return Err(Fail(
@@ -476,18 +334,6 @@ fn run(
             format!("interrupted at step {step}; partial summary: {summary}"),
         ));
     }
-    Ok(summary)
-}
-
-fn in_process(setup: &Setup) -> Result<serde_json::Value, Fail> {
-    // The gap strategies' critical gaps: the same calibration pass the planner node runs.
-    let gaps = riskmerge_suite::gaps::calibration_for(&setup.suite, &setup.sim)
-        .map_err(|e| Fail(1, format!("critical-gap calibration: {e}")))?
-        .map(|c| c.gaps);
-    let r = riskmerge_experiment::run_one(&spec(&setup.suite), &setup.exp, gaps)
-        .map_err(|e| Fail(1, format!("in-process run: {e}")))?;
-    let mut summary = summary_json(&r);
-    summary["backend"] = serde_json::json!(setup.sim.backend.name());
     Ok(summary)
 }
 
@@ -499,23 +345,17 @@ fn main() -> ExitCode {
             return ExitCode::from(e.exit_code());
         }
     };
-    let in_proc = match ns.args.as_slice() {
-        [] => false,
-        [a] if a == "--in-process" => true,
-        other => {
-            eprintln!(
-                "sim_bridge: unknown arguments {other:?}\nusage: sim_bridge [--in-process] [--ros-args ...]"
-            );
-            return ExitCode::from(2);
-        }
-    };
-    let result = configure(&ns.node, &ns.ros_args).and_then(|setup| {
-        if in_proc {
-            in_process(&setup)
-        } else {
-            run(&mut ns.node, &setup, &ns.shutdown)
-        }
-    });
+    if !ns.args.is_empty() {
+        eprintln!(
+            "sim_bridge: unknown arguments {:?}\nusage: sim_bridge [--ros-args ...] (the in-process run is `riskmerge run`)",
+            ns.args
+        );
+        return ExitCode::from(2);
+    }
+    let fqn = ns.node.fully_qualified_name();
+    let name = ns.node.name().to_owned();
+    let result = configure_for(&fqn, &name, &ns.ros_args)
+        .and_then(|setup| run(&mut ns.node, &setup, &ns.shutdown));
     match result {
         Ok(summary) => {
             println!("{summary}");

@@ -1,7 +1,5 @@
 //! The publishers of one simulation step and the messages they write.
 
-use riskmerge_experiment::PerceptionKind;
-use riskmerge_experiment::source::{GroundTruth, PerceptionSource};
 use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{
@@ -9,15 +7,17 @@ use riskmerge_msgs::riskmerge_msgs::msg::{
 };
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_suite::runtime::Fail;
-use riskmerge_suite::suite_params::SuiteParams;
-use riskmerge_suite::topics;
-use riskmerge_risk_assessment::stage::sec_to_stamp;
+use riskmerge_msgs::time::from_sec;
 use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
+use riskmerge_run::PerceptionKind;
+use riskmerge_run::RunSpec;
+use riskmerge_run::source::{GroundTruth, PerceptionSource};
 use riskmerge_sensors::SensorSuite;
 use riskmerge_sim_bridge::TrafficBackend;
+use riskmerge_suite::runtime::Fail;
+use riskmerge_suite::topics;
 
-use crate::Setup;
+use crate::params::Setup;
 
 /// Publishers of one step's messages.
 pub struct Outputs {
@@ -75,10 +75,10 @@ fn traffic_state(sim: &dyn TrafficBackend, step: u64, header: &Header) -> Traffi
 impl Outputs {
     pub fn new(node: &mut NodeHandle, setup: &Setup) -> Result<Self, Fail> {
         let q = topics::pipeline;
-        let sensors = match setup.suite.perception {
+        let sensors = match setup.run.perception {
             PerceptionKind::GroundTruth => None,
             PerceptionKind::Sensors => {
-                let suite = SensorSuite::new(&setup.sensors, setup.suite.sensor_seed)
+                let suite = SensorSuite::new(&setup.sensors, setup.run.sensor_seed)
                     .map_err(|e| Fail(2, format!("sensors configuration: {e}")))?;
                 let mut radars = Vec::new();
                 for (cfg, topic) in setup.sensors.radars.all().iter().zip(topics::RADARS) {
@@ -94,7 +94,7 @@ impl Outputs {
                 })
             }
         };
-        let surroundings = match setup.suite.perception {
+        let surroundings = match setup.run.perception {
             PerceptionKind::GroundTruth => Some(node.publisher(topics::SURROUNDINGS, q())?),
             PerceptionKind::Sensors => None,
         };
@@ -114,7 +114,7 @@ impl Outputs {
         step: u64,
         source: &mut GroundTruth,
     ) -> Result<StepMessages, Fail> {
-        let stamp = sec_to_stamp(sim.time());
+        let stamp = from_sec(sim.time());
         let header = Header {
             stamp: stamp.clone(),
             frame_id: "map".to_owned(),
@@ -176,19 +176,19 @@ impl Outputs {
     pub fn event(
         &self,
         sim: &dyn TrafficBackend,
-        suite: &SuiteParams,
+        spec: &RunSpec,
         event: u8,
         detail: String,
     ) -> Result<(), Fail> {
         self.events.publish(ManeuverEvent {
             header: Header {
-                stamp: sec_to_stamp(sim.time()),
+                stamp: from_sec(sim.time()),
                 frame_id: String::new(),
             },
             event,
-            scenario: suite.label(),
-            strategy: suite.strategy.name().to_owned(),
-            seed: suite.seed,
+            scenario: spec.label(),
+            strategy: spec.strategy.name().to_owned(),
+            seed: spec.seed,
             other_vehicle_id: 0,
             detail,
         })?;

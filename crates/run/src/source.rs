@@ -30,7 +30,7 @@ use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_sim_bridge::{EGO_ID, EgoState, Neighbour, TrafficBackend, VehicleSnapshot};
 
-use crate::error::ExperimentError;
+use crate::error::RunError;
 
 /// Something that turns the simulator's state into the AV's `Surroundings`.
 pub trait PerceptionSource {
@@ -39,7 +39,7 @@ pub trait PerceptionSource {
         &mut self,
         sim: &dyn TrafficBackend,
         stamp: &Time,
-    ) -> Result<Surroundings, ExperimentError>;
+    ) -> Result<Surroundings, RunError>;
 }
 
 /// Surroundings taken exactly from the simulator's ground truth.
@@ -111,8 +111,8 @@ impl PerceptionSource for GroundTruth {
         &mut self,
         sim: &dyn TrafficBackend,
         stamp: &Time,
-    ) -> Result<Surroundings, ExperimentError> {
-        let ego = sim.ego().ok_or(ExperimentError::NoEgo)?;
+    ) -> Result<Surroundings, RunError> {
+        let ego = sim.ego().ok_or(RunError::NoEgo)?;
         let road = sim.road();
         let target = sim.mission().target_lane;
         let lane = ego.lane;
@@ -183,7 +183,7 @@ pub struct Sensors {
 impl Sensors {
     /// Sensors with their shipped configuration and noise seed `noise_seed`, perception
     /// with its shipped configuration and the map of `sim`'s road.
-    pub fn new(sim: &dyn TrafficBackend, noise_seed: u64) -> Result<Self, ExperimentError> {
+    pub fn new(sim: &dyn TrafficBackend, noise_seed: u64) -> Result<Self, RunError> {
         Sensors::with_config(
             sim,
             &riskmerge_sensors::SensorsConfig::default(),
@@ -196,16 +196,16 @@ impl Sensors {
         sim: &dyn TrafficBackend,
         sensors: &riskmerge_sensors::SensorsConfig,
         noise_seed: u64,
-    ) -> Result<Self, ExperimentError> {
+    ) -> Result<Self, RunError> {
         let suite = riskmerge_sensors::SensorSuite::new(sensors, noise_seed)
-            .map_err(|e| ExperimentError::Perception(e.to_string()))?;
+            .map_err(|e| RunError::Perception(e.to_string()))?;
         let mut cfg = riskmerge_perception::PerceptionConfig::default();
         let road = sim.road();
         cfg.map.lane_width_m = road.lane_width;
         cfg.map.lowest_lane = road.rightmost_lane();
         cfg.map.merge_end_x_m = road.merge_end_x();
         let perception = riskmerge_perception::Perception::new(cfg)
-            .map_err(|e| ExperimentError::Perception(e.to_string()))?;
+            .map_err(|e| RunError::Perception(e.to_string()))?;
         Ok(Sensors {
             suite,
             perception,
@@ -219,8 +219,8 @@ impl PerceptionSource for Sensors {
         &mut self,
         sim: &dyn TrafficBackend,
         stamp: &Time,
-    ) -> Result<Surroundings, ExperimentError> {
-        let t = riskmerge_risk_assessment::stage::stamp_to_sec(stamp);
+    ) -> Result<Surroundings, RunError> {
+        let t = riskmerge_msgs::time::to_sec(stamp);
         let frame = self.suite.step(&sim.vehicles(), sim.road(), t);
         let inputs =
             riskmerge_perception::PerceptionInputs::from_sensors(frame, Some(self.target_lane));

@@ -131,14 +131,8 @@ pub struct ExperimentConfig {
     pub warm_up_s: Option<f64>,
     /// Run length limit after the AV appears (s); `None` = the simulator's default.
     pub max_run_s: Option<f64>,
-    /// The run goes on this long after the maneuver ended (the "after" speed window) (s).
-    pub post_maneuver_s: f64,
-    /// Length of the "before" and "after" windows of the target-lane speed (s).
-    pub speed_window_s: f64,
-    /// Target-lane vehicles counted for the speed: this far upstream of the AV (m) ...
-    pub speed_zone_behind_m: f64,
-    /// ... to this far downstream (m).
-    pub speed_zone_ahead_m: f64,
+    /// The run's end rule and speed windows ([`Evaluation`]).
+    pub evaluation: Evaluation,
     /// Length assumed for perceived vehicles (not on the wire) (m).
     pub neighbour_length_m: f64,
     /// Critical gaps: simulated time of human merges recorded per condition (s).
@@ -158,13 +152,44 @@ impl Default for ExperimentConfig {
             sumo: SumoConfig::default(),
             warm_up_s: None,
             max_run_s: None,
-            post_maneuver_s: 5.0,
-            speed_window_s: 5.0,
-            speed_zone_behind_m: 200.0,
-            speed_zone_ahead_m: 100.0,
+            evaluation: Evaluation::default(),
             neighbour_length_m: 5.0,
             calibration_s: 900.0,
             calibration_seed: 20_210_000,
         }
+    }
+}
+
+/// How a run is evaluated beyond the risk models' settings: when it ends after the maneuver
+/// and which target-lane vehicles its speed change counts (METHOD §9, **\[choice\]**).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Evaluation {
+    /// The run goes on this long after the maneuver ended (the "after" speed window) (s).
+    pub post_maneuver_s: f64,
+    /// Length of the "before" and "after" windows of the target-lane speed (s).
+    pub speed_window_s: f64,
+    /// Target-lane vehicles counted for the speed: this far upstream of the AV (m) ...
+    pub speed_zone_behind_m: f64,
+    /// ... to this far downstream (m).
+    pub speed_zone_ahead_m: f64,
+}
+
+impl Default for Evaluation {
+    fn default() -> Self {
+        Evaluation {
+            post_maneuver_s: 5.0,
+            speed_window_s: 5.0,
+            speed_zone_behind_m: 200.0,
+            speed_zone_ahead_m: 100.0,
+        }
+    }
+}
+
+impl ExperimentConfig {
+    /// What the [`crate::monitor::RunMonitor`] of a run with these settings measures with:
+    /// τ and Δk of the risk configuration, its Gipps parameters and [`Self::evaluation`].
+    pub fn monitor(&self) -> crate::monitor::MonitorConfig {
+        crate::monitor::MonitorConfig::new(&self.risk, &self.evaluation)
     }
 }

@@ -3,15 +3,104 @@
 //! summary come from the same code. It holds the [`Observer`], is fed the planner's
 //! events of step k before the simulator's state of step k is sampled, applies the end rule
 //! (`post_maneuver_s` after the maneuver ended, or a terminal outcome) and builds the
-//! [`RunResult`]. [`summary_json`] is the one-line run summary `sim_bridge` prints.
+//! [`RunResult`]. [`summary_json`] is the one-line run summary `sim_bridge` and
+//! `riskmerge run` print.
+//!
+//! What it measures with is a [`MonitorConfig`]: in-process [`ExperimentConfig::monitor`]
+//! (τ, Δk and the Gipps parameters of the run's risk configuration), in `sim_bridge` its
+//! own `monitor.*` parameters, whose defaults are the same values ([`MonitorConfig::default`]
+//! is built from `RiskConfig::default()` and [`Evaluation::default`]).
 
 use riskmerge_msgs::riskmerge_msgs::msg::ManeuverEvent;
-use riskmerge_sim_bridge::{EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, TrafficBackend};
+use riskmerge_risk_assessment::{Gipps, RiskConfig};
+use riskmerge_sim_bridge::{EgoMission, ScenarioKind, StepOutcome, TrafficBackend};
+use serde::{Deserialize, Serialize};
 
 use crate::metrics::{HARD_BRAKE_MPS2, change_pct, mean, min, share_below};
 use crate::observe::{Observer, ObserverConfig};
 use crate::result::{RunDetail, RunResult};
-use crate::spec::{ExperimentConfig, RunSpec, scenario_name};
+#[cfg(doc)]
+use crate::spec::ExperimentConfig;
+use crate::spec::{Evaluation, RunSpec, scenario_name};
+
+/// What a [`RunMonitor`] measures with (METHOD §9).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MonitorConfig {
+    /// TTC threshold τ of TET/TIT in the merge (s); the risk node's `merge.tau`.
+    pub merge_tau_s: f64,
+    /// TTC threshold τ of TET/TIT in the lane change (s); the risk node's `lane_change.tau`.
+    pub lane_change_tau_s: f64,
+    /// Δk of TET/TIT in the merge (s); the risk node's `metrics.merge_step`.
+    pub merge_step_s: f64,
+    /// Δk of TET/TIT in the lane change (s); the risk node's `metrics.lane_change_step`.
+    pub lane_change_step_s: f64,
+    /// Gipps safe gap of the lead-gap margin; the risk node's `metrics.gipps`.
+    pub gipps: Gipps,
+    /// The run goes on this long after the maneuver ended (s).
+    pub post_maneuver_s: f64,
+    /// Length of the "before" and "after" windows of the target-lane speed (s).
+    pub speed_window_s: f64,
+    /// Target-lane vehicles counted for the speed: this far upstream of the AV (m) ...
+    pub speed_zone_behind_m: f64,
+    /// ... to this far downstream (m).
+    pub speed_zone_ahead_m: f64,
+}
+
+impl MonitorConfig {
+    /// τ, Δk and Gipps of `risk`, the rest from `evaluation`.
+    pub fn new(risk: &RiskConfig, evaluation: &Evaluation) -> Self {
+        MonitorConfig {
+            merge_tau_s: risk.merge.tau,
+            lane_change_tau_s: risk.lane_change.tau,
+            merge_step_s: risk.metrics.merge_step,
+            lane_change_step_s: risk.metrics.lane_change_step,
+            gipps: risk.metrics.gipps,
+            post_maneuver_s: evaluation.post_maneuver_s,
+            speed_window_s: evaluation.speed_window_s,
+            speed_zone_behind_m: evaluation.speed_zone_behind_m,
+            speed_zone_ahead_m: evaluation.speed_zone_ahead_m,
+        }
+    }
+
+    /// Records every value outside its range under `key`s relative to the caller's group.
+    pub fn validate(&self, c: &mut riskmerge_params::Checker) {
+        use riskmerge_params::Range;
+        let pos = Range::positive();
+        c.range("merge_tau_s", self.merge_tau_s, pos);
+        c.range("lane_change_tau_s", self.lane_change_tau_s, pos);
+        c.range("merge_step_s", self.merge_step_s, pos);
+        c.range("lane_change_step_s", self.lane_change_step_s, pos);
+        c.group("gipps", |c| {
+            c.range("tau", self.gipps.tau, Range::non_negative());
+            c.range("b_av", self.gipps.b_av, pos);
+            c.range("b_lead", self.gipps.b_lead, pos);
+        });
+        c.range(
+            "post_maneuver_s",
+            self.post_maneuver_s,
+            Range::non_negative(),
+        );
+        c.range("speed_window_s", self.speed_window_s, pos);
+        c.range(
+            "speed_zone_behind_m",
+            self.speed_zone_behind_m,
+            Range::non_negative(),
+        );
+        c.range(
+            "speed_zone_ahead_m",
+            self.speed_zone_ahead_m,
+            Range::non_negative(),
+        );
+    }
+}
+
+impl Default for MonitorConfig {
+    /// The shipped risk configuration's values and [`Evaluation::default`].
+    fn default() -> Self {
+        MonitorConfig::new(&RiskConfig::default(), &Evaluation::default())
+    }
+}
 
 /// Measurements of one run.
 #[derive(Debug, Clone)]
@@ -23,24 +112,18 @@ pub struct RunMonitor {
 }
 
 impl RunMonitor {
-    /// A monitor for `spec` with the experiment settings `cfg` on simulator config `scfg`.
-    pub fn new(
-        spec: RunSpec,
-        cfg: &ExperimentConfig,
-        scfg: &ScenarioConfig,
-        mission: &EgoMission,
-    ) -> Self {
+    /// A monitor for `spec` measuring with `cfg`, on a simulator of step `dt` (s) whose AV
+    /// has `mission`.
+    pub fn new(spec: RunSpec, cfg: &MonitorConfig, dt: f64, mission: &EgoMission) -> Self {
         let (tau, dk) = match spec.kind {
-            ScenarioKind::Merge => (cfg.risk.merge.tau, cfg.risk.metrics.merge_step),
-            ScenarioKind::LaneChange => {
-                (cfg.risk.lane_change.tau, cfg.risk.metrics.lane_change_step)
-            }
+            ScenarioKind::Merge => (cfg.merge_tau_s, cfg.merge_step_s),
+            ScenarioKind::LaneChange => (cfg.lane_change_tau_s, cfg.lane_change_step_s),
         };
         let obs = Observer::new(ObserverConfig {
             tau,
-            dk_steps: ((dk / scfg.dt).round() as u64).max(1),
-            dt: scfg.dt,
-            gipps: cfg.risk.metrics.gipps,
+            dk_steps: ((dk / dt).round() as u64).max(1),
+            dt,
+            gipps: cfg.gipps,
             target_lane: mission.target_lane,
             speed_zone_behind_m: cfg.speed_zone_behind_m,
             speed_zone_ahead_m: cfg.speed_zone_ahead_m,

@@ -31,7 +31,7 @@ use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, PlannerState, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
 
-use crate::error::ExperimentError;
+use crate::error::RunError;
 
 /// The controller stage (IDM + MPC).
 #[derive(Debug)]
@@ -52,7 +52,7 @@ fn leader(p: &PerceivedVehicle) -> Option<Leader> {
 
 impl ControllerStage {
     /// A controller for roads of lane width `lane_width_m`.
-    pub fn new(cfg: &ControllerConfig, lane_width_m: f64) -> Result<Self, ExperimentError> {
+    pub fn new(cfg: &ControllerConfig, lane_width_m: f64) -> Result<Self, RunError> {
         cfg.cut_in.validate(cfg.idm.max_decel)?;
         Ok(ControllerStage {
             idm: IdmController::new(cfg.idm)?,

@@ -5,16 +5,17 @@
 //! Every stage sees exactly the messages a node would receive; the command reaches the
 //! simulator through `AckermannDriveStamped` (its `f32` fields), as over DDS.
 
+use riskmerge_msgs::time::from_sec;
 use riskmerge_planner::config::{LaneChangeStrategy, MergeStrategy, Scenario};
 use riskmerge_planner::stage::{PlannerStage, StageConfig};
 use riskmerge_planner::{PlannerConfig, config::CriticalGaps};
-use riskmerge_risk_assessment::stage::{RiskStage, sec_to_stamp};
+use riskmerge_risk_assessment::stage::RiskStage;
 use riskmerge_sim_bridge::{
     EgoCommand, EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, open_backend,
 };
 
 use crate::controller::ControllerStage;
-use crate::error::ExperimentError;
+use crate::error::RunError;
 use crate::monitor::RunMonitor;
 use crate::perturb::Perturbation;
 use crate::result::RunResult;
@@ -43,9 +44,9 @@ pub fn planner_config(
     spec: &RunSpec,
     base: &PlannerConfig,
     mission: &EgoMission,
-) -> Result<PlannerConfig, ExperimentError> {
+) -> Result<PlannerConfig, RunError> {
     let mut p = *base;
-    let mismatch = || ExperimentError::StrategyMismatch {
+    let mismatch = || RunError::StrategyMismatch {
         strategy: spec.strategy.name(),
         scenario: scenario_name(spec.kind),
     };
@@ -82,7 +83,7 @@ pub fn run_one(
     spec: &RunSpec,
     cfg: &ExperimentConfig,
     gaps: Option<CriticalGaps>,
-) -> Result<RunResult, ExperimentError> {
+) -> Result<RunResult, RunError> {
     run_perturbed(spec, cfg, gaps, None)
 }
 
@@ -94,7 +95,7 @@ pub fn run_perturbed(
     cfg: &ExperimentConfig,
     gaps: Option<CriticalGaps>,
     perturbation: Option<&Perturbation>,
-) -> Result<RunResult, ExperimentError> {
+) -> Result<RunResult, RunError> {
     let mut scfg = scenario_config(spec, cfg);
     if let Some(p) = perturbation {
         p.apply_scenario(&mut scfg);
@@ -124,7 +125,7 @@ pub fn run_perturbed(
     }
     let mut risk = RiskStage::new(cfg.risk.clone())?;
     let mut controller = ControllerStage::new(&cfg.controller, scfg.road.lane_width)?;
-    let mut monitor = RunMonitor::new(*spec, cfg, &scfg, &mission);
+    let mut monitor = RunMonitor::new(*spec, &cfg.monitor(), scfg.dt, &mission);
     let mut final_state: u8;
     let mut step: u64 = 0;
     let mut fail_safe_cycles: u64 = 0;
@@ -135,7 +136,7 @@ pub fn run_perturbed(
     let mut end: Option<StepOutcome> = None;
     loop {
         let now = sim.time();
-        let stamp = sec_to_stamp(now);
+        let stamp = from_sec(now);
         let s = source.surroundings(sim.as_ref(), &stamp)?;
         // A non-finite perception value skips this risk message (the planner then sees
         // the previous one age, as over DDS); ground truth is always finite.

@@ -1,0 +1,349 @@
+//! sim_bridge's parameters: only its own entries (`sim_bridge` and `/**`) and `-p`, as rcl
+//! gives them, in four parts:
+//!
+//! - `suite.*` and `use_sim_time` (under `/**`, shared by every node): the clock mode and
+//!   the real-time rate;
+//! - `map.*` (`config/map/<scenario>.param.yaml`): the road every node is given; checked
+//!   against the simulator's road, so perception and the controller cannot drive on another;
+//! - the run's own keys ([`BridgeParams`]: `strategy`, `seed`, `sensor_seed`, `perception`,
+//!   `record`, the timeouts and `monitor.*`, the measurements of the summary);
+//! - everything else: the scenario configuration (`riskmerge_sim_bridge::ScenarioConfig`,
+//!   `kind`, `condition`, `warm_up_s`, `backend`, …, defaults in
+//!   `config/sim_bridge.param.yaml`).
+//!
+//! The sensors' configuration (`/sensors` entries) is the simulated sensors' own.
+
+use riskmerge_map::MapConfig;
+use riskmerge_params::{
+    Checker, NodeConfig, ParamError, ParamFile, ParamSet, Range, RosArgs, from_params,
+};
+use riskmerge_run::{MonitorConfig, PerceptionKind, RunSpec, Strategy};
+use riskmerge_sensors::SensorsConfig;
+use riskmerge_sim_bridge::ScenarioConfig;
+use riskmerge_suite::runtime::Fail;
+use riskmerge_suite::suite_params::{
+    SuiteParams, generated_defaults, load_embedded, merged, take_group,
+};
+use serde::{Deserialize, Serialize};
+
+/// The run keys of sim_bridge's own section (beside the scenario configuration).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BridgeParams {
+    /// The AV's decision strategy (`risk`, `gap50`, `gap85`, `ttc`), for the summary and the
+    /// events (the planner is given the same).
+    pub strategy: Strategy,
+    /// Traffic seed.
+    pub seed: u64,
+    /// Sensor-noise seed.
+    pub sensor_seed: u64,
+    /// What sim_bridge publishes for the AV: `ground-truth` (the exact `Surroundings`, as
+    /// the in-process runner's default) or `sensors` (raw sensors for the perception node).
+    pub perception: PerceptionKind,
+    /// A recorder runs: sim_bridge starts only once it reads every pipeline topic, so the
+    /// bag holds every message of the run.
+    pub record: bool,
+    /// Lockstep: give up when a step is not answered within this (s, wall clock).
+    pub step_timeout_s: f64,
+    /// Give up when the other nodes are not discovered within this (s, wall clock).
+    pub start_timeout_s: f64,
+    /// Lockstep: resend a step's messages when unanswered for this long (s, wall clock).
+    pub resend_s: f64,
+    /// A node heard on `/diagnostics` and then silent this long (s, wall clock) is reported
+    /// dead (check `nodes`, ERROR); nodes publish at least once a second.
+    pub node_silence_s: f64,
+    /// The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
+    /// risk configuration's), the end rule and the speed windows.
+    pub monitor: MonitorConfig,
+}
+
+impl Default for BridgeParams {
+    fn default() -> Self {
+        BridgeParams {
+            strategy: Strategy::Risk,
+            seed: 1,
+            sensor_seed: 1,
+            perception: PerceptionKind::GroundTruth,
+            record: false,
+            step_timeout_s: 10.0,
+            start_timeout_s: 30.0,
+            resend_s: 0.5,
+            node_silence_s: 3.0,
+            monitor: MonitorConfig::default(),
+        }
+    }
+}
+
+impl NodeConfig for BridgeParams {
+    const NODE_NAME: &'static str = "sim_bridge";
+
+    fn validate(&self, c: &mut Checker) {
+        let pos = Range::positive();
+        c.range("step_timeout_s", self.step_timeout_s, pos);
+        c.range("start_timeout_s", self.start_timeout_s, pos);
+        c.range("resend_s", self.resend_s, pos);
+        c.range("node_silence_s", self.node_silence_s, pos);
+        c.group("monitor", |c| self.monitor.validate(c));
+    }
+}
+
+/// Everything the node is configured with.
+pub struct Setup {
+    /// The simulator's scenario.
+    pub sim: ScenarioConfig,
+    /// The shared `suite.*` parameters (clock mode, rate).
+    pub suite: SuiteParams,
+    /// The run keys.
+    pub run: BridgeParams,
+    /// The simulated sensors.
+    pub sensors: SensorsConfig,
+    /// The map the other nodes were given, if any.
+    pub map: Option<MapConfig>,
+}
+
+impl Setup {
+    /// The run: the scenario's kind and condition, the strategy and the traffic seed.
+    pub fn spec(&self) -> RunSpec {
+        RunSpec {
+            kind: self.sim.kind,
+            condition: self.sim.condition,
+            strategy: self.run.strategy,
+            seed: self.run.seed,
+        }
+    }
+}
+
+/// The first segments of the keys of `C`'s parameters.
+fn top_keys<C: NodeConfig + Default>() -> Result<Vec<String>, ParamError> {
+    let text = generated_defaults::<C>()?;
+    let set = ParamFile::parse(&text, "<defaults>")?.params_for(&format!("/{}", C::NODE_NAME));
+    let mut tops: Vec<String> = set
+        .iter()
+        .map(|(k, _)| k.split('.').next().unwrap_or(k).to_owned())
+        .collect();
+    tops.dedup();
+    Ok(tops)
+}
+
+/// Moves the keys of `set` whose first segment is in `tops` into a new set.
+fn take_keys(set: &mut ParamSet, tops: &[String]) -> ParamSet {
+    let first = |k: &str| k.split('.').next().unwrap_or(k).to_owned();
+    let mine: Vec<String> = set
+        .iter()
+        .filter(|(k, _)| tops.contains(&first(k)))
+        .map(|(k, _)| k.to_owned())
+        .collect();
+    let mut out = ParamSet::new();
+    for k in mine {
+        if let Some(p) = set.remove(&k) {
+            out.insert(k, p.value, p.origin);
+        }
+    }
+    out
+}
+
+/// The parameters of node `fqn` (plain name `name`).
+pub fn configure_for(fqn: &str, name: &str, ros_args: &RosArgs) -> Result<Setup, Fail> {
+    let defaults = (
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
+        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
+    );
+    let mut set = merged(
+        ros_args,
+        fqn,
+        name,
+        ScenarioConfig::NODE_NAME,
+        defaults,
+        ScenarioConfig::TAG_KEY,
+    )?;
+    let suite = from_params::<SuiteParams>(&take_group(&mut set, "suite"))?;
+    // use_sim_time: sim_bridge is the clock; it reads no time but its simulation's.
+    set.remove("use_sim_time");
+    let map = MapConfig::take_from(&mut set, fqn)?;
+    let run_set = take_keys(&mut set, &top_keys::<BridgeParams>()?);
+    let run = from_params::<BridgeParams>(&run_set)?;
+    let sim = from_params::<ScenarioConfig>(&set)?;
+    let sensors_text = generated_defaults::<SensorsConfig>()?;
+    // The sensors' entries only (`/sensors` of the files, `-p sensors:…`).
+    let sensors =
+        load_embedded::<SensorsConfig>(ros_args, (&sensors_text, "<SensorsConfig::default()>"))?;
+    if !run.strategy.fits(sim.kind) {
+        return Err(Fail(
+            2,
+            format!(
+                "{fqn}: parameter `strategy` = {} does not apply to `kind` = {}",
+                run.strategy.name(),
+                riskmerge_run::spec::scenario_name(sim.kind)
+            ),
+        ));
+    }
+    let setup = Setup {
+        sim,
+        suite,
+        run,
+        sensors,
+        map,
+    };
+    Ok(setup)
+}
+
+/// Checks that the map the other nodes were given is the simulator's road (the values
+/// perception and the controller use: lane width, lowest lane, merge-lane end).
+pub fn check_map(
+    fqn: &str,
+    map: &MapConfig,
+    road: &riskmerge_sim_bridge::road::Road,
+) -> Result<(), Fail> {
+    let mut differ = Vec::new();
+    if map.lane_width_m != road.lane_width {
+        differ.push(format!(
+            "map.lane_width_m = {} but the road's is {}",
+            map.lane_width_m, road.lane_width
+        ));
+    }
+    if map.lowest_lane != road.rightmost_lane() {
+        differ.push(format!(
+            "map.lowest_lane = {} but the road's is {}",
+            map.lowest_lane,
+            road.rightmost_lane()
+        ));
+    }
+    if map.merge_end_x_m != road.merge_end_x() {
+        differ.push(format!(
+            "map.merge_end_x_m = {:?} but the road's is {:?}",
+            map.merge_end_x_m,
+            road.merge_end_x()
+        ));
+    }
+    if differ.is_empty() {
+        Ok(())
+    } else {
+        Err(Fail(
+            2,
+            format!(
+                "{fqn}: the map given is not the simulated road ({}); pass the scenario's map file",
+                differ.join("; ")
+            ),
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use riskmerge_sim_bridge::{Condition, ScenarioKind};
+
+    fn args(extra: &[&str]) -> RosArgs {
+        let mut a = vec!["--ros-args"];
+        a.extend_from_slice(extra);
+        RosArgs::parse(a).expect("arguments").0
+    }
+
+    #[test]
+    fn own_keys_split_from_the_scenario() {
+        let a = args(&[
+            "-p",
+            "kind:=lane-change",
+            "-p",
+            "seed:=7",
+            "-p",
+            "strategy:=ttc",
+            "-p",
+            "perception:=sensors",
+            "-p",
+            "warm_up_s:=20",
+            "-p",
+            "monitor.post_maneuver_s:=2.5",
+            "-p",
+            "suite.clock_mode:=realtime",
+            "-p",
+            "planner:seed:=9",
+            "-p",
+            "use_sim_time:=true",
+        ]);
+        let s = configure_for("/sim_bridge", "sim_bridge", &a).expect("configures");
+        assert_eq!(s.sim.kind, ScenarioKind::LaneChange);
+        assert_eq!(s.sim.warm_up_s, 20.0);
+        assert_eq!(s.run.seed, 7); // the `planner:`-prefixed override is not for this node
+        assert_eq!(s.run.strategy, Strategy::Ttc);
+        assert_eq!(s.run.perception, PerceptionKind::Sensors);
+        assert_eq!(s.run.monitor.post_maneuver_s, 2.5);
+        assert_eq!(s.run.sensor_seed, BridgeParams::default().sensor_seed);
+        assert_eq!(
+            s.suite.clock_mode,
+            riskmerge_suite::suite_params::ClockMode::Realtime
+        );
+        assert!(s.map.is_none());
+        let spec = s.spec();
+        assert_eq!(
+            (spec.kind, spec.condition, spec.seed),
+            (ScenarioKind::LaneChange, Condition::NearCongested, 7)
+        );
+    }
+
+    #[test]
+    fn monitor_defaults_are_the_risk_configuration() {
+        let risk = riskmerge_risk_assessment::RiskConfig::default();
+        let m = BridgeParams::default().monitor;
+        assert_eq!(m.merge_tau_s, risk.merge.tau);
+        assert_eq!(m.lane_change_tau_s, risk.lane_change.tau);
+        assert_eq!(m.merge_step_s, risk.metrics.merge_step);
+        assert_eq!(m.lane_change_step_s, risk.metrics.lane_change_step);
+        assert_eq!(m.gipps, risk.metrics.gipps);
+        assert_eq!(m, riskmerge_run::ExperimentConfig::default().monitor());
+    }
+
+    #[test]
+    fn bad_keys_and_values_are_named() {
+        let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "sed:=3"]))
+            .err()
+            .expect("unknown key");
+        assert!(e.1.contains("sed"), "{}", e.1);
+        assert_eq!(e.0, 2);
+        let e = configure_for(
+            "/sim_bridge",
+            "sim_bridge",
+            &args(&["-p", "monitor.speed_window_s:=0.0"]),
+        )
+        .err()
+        .expect("range");
+        assert!(e.1.contains("monitor.speed_window_s"), "{}", e.1);
+        let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "strategy:=ttc"]))
+            .err()
+            .expect("mismatch");
+        assert!(e.1.contains("strategy") && e.1.contains("merge"), "{}", e.1);
+        let e = configure_for(
+            "/sim_bridge",
+            "sim_bridge",
+            &args(&["-p", "map.lane_width_m:=-1.0"]),
+        )
+        .err()
+        .expect("map");
+        assert!(e.1.contains("map.lane_width_m"), "{}", e.1);
+    }
+
+    #[test]
+    fn the_shipped_maps_are_the_simulated_roads() {
+        for (kind, map) in [
+            (ScenarioKind::Merge, MapConfig::merge()),
+            (ScenarioKind::LaneChange, MapConfig::lane_change()),
+        ] {
+            let cfg = ScenarioConfig::new(kind, Condition::NearCongested);
+            let sim = riskmerge_sim_bridge::Sim::new(&cfg, 1).expect("simulator");
+            check_map("/sim_bridge", &map, sim.road()).expect("same road");
+        }
+        let sim = riskmerge_sim_bridge::Sim::new(
+            &ScenarioConfig::new(ScenarioKind::Merge, Condition::NearCongested),
+            1,
+        )
+        .expect("simulator");
+        let e = check_map("/sim_bridge", &MapConfig::lane_change(), sim.road())
+            .err()
+            .expect("differs");
+        assert!(
+            e.1.contains("map.lowest_lane") && e.1.contains("map.merge_end_x_m"),
+            "{}",
+            e.1
+        );
+    }
+}
