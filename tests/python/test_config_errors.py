@@ -124,7 +124,7 @@ def test_override_out_of_range_names_the_argument(node: str):
 def test_fault_injector_parameter_out_of_range(arg: str, key: str, allowed: str):
     exe = BIN_DIR / "fault_injector"
     if not exe.is_file():
-        pytest.fail(f"missing {exe}: cargo build -p riskmerge_suite --bins")
+        pytest.fail(f"missing {exe}: cargo build --workspace --bins")
     required = ["-p", "input_topic:=/faults/x", "-p", "output_topic:=/x",
                 "-p", "type:=sensor_msgs/msg/NavSatFix", "-p", "mode:=drop"]
     p = subprocess.run([str(exe), "--ros-args", *required, "-p", arg], capture_output=True,

@@ -21,7 +21,6 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use riskmerge_control::ControllerConfig;
-use riskmerge_experiment::controller::ControllerStage;
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
 use riskmerge_msgs::std_msgs::msg::Header;
@@ -33,6 +32,7 @@ use riskmerge_node::topics;
 use riskmerge_params::{Checker, NodeConfig, Range};
 use riskmerge_perception::OUTPUT_FRAME_ID;
 use riskmerge_ros::{NodeSetup, RosPublisher, RosTime};
+use riskmerge_run::controller::ControllerStage;
 use riskmerge_suite::boundary::check_surroundings;
 use serde::{Deserialize, Serialize};
 
