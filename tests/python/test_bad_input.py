@@ -42,7 +42,7 @@ import test_nodes as suite
 REPO = dds.REPO
 BIN = dds.BIN_DIR
 CFG = REPO / "config"
-SAFE_DECEL = suite.shipped_params("suite.param.yaml", "/**")["suite"]["safe_decel_mps2"]
+SAFE_DECEL = suite.shipped_params("controller.param.yaml", "controller")["fail_safe"]["safe_decel_mps2"]
 
 
 def default_of(cls: Any) -> Any:

@@ -1,8 +1,8 @@
 """The node suite over DDS (nodes/suite, launch-scripts/): every node its own process.
 
 - lockstep: the run's summary (METHOD §9 metrics, steps, planner end state, event count) is
-  identical to the in-process experiment runner's (`sim_bridge --in-process`, which calls
-  `riskmerge_experiment::run_one`) for the same seed; no process is left behind;
+  identical to the in-process runner's (`riskmerge run`, which calls `riskmerge_run::run_one`)
+  for the same seed; no process is left behind;
 - interoperability: a Cyclone DDS participant (PyPI `cyclonedds`, IDL types built from the
   .msg files by test_dds_interop.MsgTypes) reads `rt/risk/merge` and
   `rt/perception/surroundings` of a real-time run; every posterior is recomputed here from
@@ -76,16 +76,10 @@ def log_dir_of(stdout: str) -> Path:
 
 
 def in_process(condition: str, strategy: str, seed: int) -> dict[str, Any]:
-    cfg = REPO / "config"
-    args = [str(BIN_DIR / "sim_bridge"), "--in-process", "--ros-args",
-            "--params-file", str(cfg / "suite.param.yaml"),
-            "--params-file", str(cfg / "sim_bridge.param.yaml"),
-            "--params-file", str(cfg / "risk_assessment.param.yaml"),
-            "--params-file", str(cfg / "planner.param.yaml"),
-            "--params-file", str(cfg / "controller.param.yaml"),
-            "-p", f"suite.condition:={condition}", "-p", f"suite.strategy:={strategy}",
-            "-p", f"suite.seed:={seed}", "-p", "sim_bridge:warm_up_s:=20",
-            "-p", "sim_bridge:max_run_s:=40"]
+    """The in-process run of the merge (`riskmerge run`), 20 s warm-up, 40 s run."""
+    args = [str(BIN_DIR / "riskmerge"), "run", "--scenario", "merge",
+            "--condition", condition, "--strategy", strategy, "--seed", str(seed),
+            "--warm-up", "20", "--duration", "40"]
     p = subprocess.run(args, env=env(), capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     return json.loads(p.stdout.strip().splitlines()[-1])
@@ -335,9 +329,9 @@ def ttc(gap: float, v: float, a: float) -> float:
     return min(pos) if pos else math.inf
 
 
-def test_risk_assessment_publishes_the_lane_change_risk_the_planner_acts_on():
+def test_planner_publishes_the_lane_change_risk_it_acts_on():
     """Lockstep lane change (seed 1 changes lanes within seconds): `/risk/lane_change` comes
-    from risk_assessment (the planner no longer writes it) on the planner's optimisation
+    from the planner (the numbers its lane-change stage decided on) on its optimisation
     cycles; its TTCs and risk status equal a hand computation from the Surroundings of the
     same stamp, and the cycle in which the planner starts the maneuver is the one whose
     message says DECISION_START_MANEUVER."""
