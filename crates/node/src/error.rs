@@ -13,13 +13,13 @@ use thiserror::Error;
 pub enum NodeError {
     /// The node could not start (bad `--ros-args`, environment, names, signal handler).
     #[error(transparent)]
-    Setup(#[from] SetupError),
+    Setup(Box<SetupError>),
     /// A parameter file or `-p` override is wrong (names the file, key and range).
     #[error(transparent)]
-    Params(#[from] ParamError),
+    Params(Box<ParamError>),
     /// DDS failed (or refused a name: then a configuration error).
     #[error(transparent)]
-    Dds(#[from] RosError),
+    Dds(Box<RosError>),
     /// The node's stage rejected its (syntactically valid) configuration.
     #[error("{what} configuration: {message}")]
     StageConfig {
@@ -43,6 +43,24 @@ pub enum NodeError {
     /// A failure while running (timeout, lost peer, a stage failing at run time).
     #[error("{0}")]
     Run(String),
+}
+
+impl From<SetupError> for NodeError {
+    fn from(e: SetupError) -> Self {
+        NodeError::Setup(Box::new(e))
+    }
+}
+
+impl From<ParamError> for NodeError {
+    fn from(e: ParamError) -> Self {
+        NodeError::Params(Box::new(e))
+    }
+}
+
+impl From<RosError> for NodeError {
+    fn from(e: RosError) -> Self {
+        NodeError::Dds(Box::new(e))
+    }
 }
 
 impl NodeError {

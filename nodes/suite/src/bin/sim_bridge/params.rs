@@ -291,8 +291,8 @@ mod tests {
         let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "sed:=3"]))
             .err()
             .expect("unknown key");
-        assert!(e.1.contains("sed"), "{}", e.1);
-        assert_eq!(e.0, 2);
+        assert!(e.to_string().contains("sed"), "{}", e.to_string());
+        assert_eq!(e.exit_code(), 2);
         let e = configure_for(
             "/sim_bridge",
             "sim_bridge",
@@ -300,11 +300,11 @@ mod tests {
         )
         .err()
         .expect("range");
-        assert!(e.1.contains("monitor.speed_window_s"), "{}", e.1);
+        assert!(e.to_string().contains("monitor.speed_window_s"), "{}", e.to_string());
         let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "strategy:=ttc"]))
             .err()
             .expect("mismatch");
-        assert!(e.1.contains("strategy") && e.1.contains("merge"), "{}", e.1);
+        assert!(e.to_string().contains("strategy") && e.to_string().contains("merge"), "{}", e.to_string());
         let e = configure_for(
             "/sim_bridge",
             "sim_bridge",
@@ -312,7 +312,7 @@ mod tests {
         )
         .err()
         .expect("map");
-        assert!(e.1.contains("map.lane_width_m"), "{}", e.1);
+        assert!(e.to_string().contains("map.lane_width_m"), "{}", e.to_string());
     }
 
     #[test]
@@ -331,12 +331,11 @@ mod tests {
         )
         .expect("simulator");
         let e = check_map("/sim_bridge", &MapConfig::lane_change(), sim.road())
-            .err()
-            .expect("differs");
+            .expect_err("differs");
         assert!(
-            e.1.contains("map.lowest_lane") && e.1.contains("map.merge_end_x_m"),
+            e.to_string().contains("map.lowest_lane") && e.to_string().contains("map.merge_end_x_m"),
             "{}",
-            e.1
+            e.to_string()
         );
     }
 }
