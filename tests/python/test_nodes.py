@@ -1,8 +1,8 @@
 """The node suite over DDS (nodes/suite, launch-scripts/): every node its own process.
 
 - lockstep: the run's summary (METHOD §9 metrics, steps, planner end state, event count) is
-  identical to the in-process experiment runner's (`sim_bridge --in-process`, which calls
-  `riskmerge_experiment::run_one`) for the same seed; no process is left behind;
+  identical to the in-process runner's (`riskmerge run`, which calls `riskmerge_run::run_one`)
+  for the same seed; no process is left behind;
 - interoperability: a Cyclone DDS participant (PyPI `cyclonedds`, IDL types built from the
   .msg files by test_dds_interop.MsgTypes) reads `rt/risk/merge` and
   `rt/perception/surroundings` of a real-time run; every posterior is recomputed here from
@@ -10,7 +10,8 @@
   config/risk_assessment.param.yaml) and must equal the risk node's; `ddsls -a` lists every
   node's topics with the ROS 2 type names.
 
-Needs `cargo build -p riskmerge_suite --bins` (RISKMERGE_BIN_DIR = its target/debug).
+Needs `cargo build -p riskmerge_suite -p riskmerge --bins` (RISKMERGE_BIN_DIR = its
+target/debug).
 """
 
 from __future__ import annotations
@@ -76,16 +77,10 @@ def log_dir_of(stdout: str) -> Path:
 
 
 def in_process(condition: str, strategy: str, seed: int) -> dict[str, Any]:
-    cfg = REPO / "config"
-    args = [str(BIN_DIR / "sim_bridge"), "--in-process", "--ros-args",
-            "--params-file", str(cfg / "suite.param.yaml"),
-            "--params-file", str(cfg / "sim_bridge.param.yaml"),
-            "--params-file", str(cfg / "risk_assessment.param.yaml"),
-            "--params-file", str(cfg / "planner.param.yaml"),
-            "--params-file", str(cfg / "controller.param.yaml"),
-            "-p", f"suite.condition:={condition}", "-p", f"suite.strategy:={strategy}",
-            "-p", f"suite.seed:={seed}", "-p", "sim_bridge:warm_up_s:=20",
-            "-p", "sim_bridge:max_run_s:=40"]
+    """The in-process run of the merge (`riskmerge run`), 20 s warm-up, 40 s run."""
+    args = [str(BIN_DIR / "riskmerge"), "run", "--scenario", "merge",
+            "--condition", condition, "--strategy", strategy, "--seed", str(seed),
+            "--warm-up", "20", "--duration", "40"]
     p = subprocess.run(args, env=env(), capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     return json.loads(p.stdout.strip().splitlines()[-1])

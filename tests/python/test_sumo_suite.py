@@ -7,11 +7,12 @@
   /sim/ground_truth (Edie's flow upstream of the ramp, independent of the simulator's own
   detectors), is close to the condition's demand; the `sumo` child
   (its pid from sim_bridge's log) is gone when the script returns;
-- the DDS run's summary equals `sim_bridge --in-process` over the same SUMO run;
+- the DDS run's summary equals `riskmerge run --backend sumo` over the same SUMO run;
 - the `sumo` child also dies when sim_bridge is stopped by SIGTERM (clean shutdown) or
   killed by SIGKILL (no destructor runs: PR_SET_PDEATHSIG).
 
-Needs `cargo build -p riskmerge_suite -p riskmerge_recorder --bins` (RISKMERGE_BIN_DIR).
+Needs `cargo build -p riskmerge_suite -p riskmerge_recorder -p riskmerge --bins`
+(RISKMERGE_BIN_DIR).
 """
 
 from __future__ import annotations
@@ -51,11 +52,11 @@ def env() -> dict[str, str]:
 
 @pytest.fixture(autouse=True)
 def binaries():
-    need = ["sim_bridge", "risk_assessment", "planner", "controller", "recorder"]
+    need = ["sim_bridge", "risk_assessment", "planner", "controller", "recorder", "riskmerge"]
     missing = [n for n in need if not (BIN_DIR / n).is_file()]
     if missing:
         pytest.fail(f"missing {missing} in {BIN_DIR}: "
-                    "cargo build -p riskmerge_suite -p riskmerge_recorder --bins")
+                    "cargo build -p riskmerge_suite -p riskmerge_recorder -p riskmerge --bins")
 
 
 def alive(pid: int) -> bool:
@@ -132,14 +133,10 @@ def test_merge_over_sumo_traffic_flow_collisions_bag_cleanup(tmp_path: Path):
     assert not alive(pid), f"sumo {pid} still running after merge.sh returned"
     assert summary["backend"] == "sumo"
     # Lockstep over DDS = the in-process runner on the same SUMO run (one monitor code path).
-    cfg = REPO / "config"
     ref = subprocess.run(
-        [str(BIN_DIR / "sim_bridge"), "--in-process", "--ros-args",
-         *[a for n in ["suite", "sim_bridge", "risk_assessment", "planner", "controller"]
-           for a in ("--params-file", str(cfg / f"{n}.param.yaml"))],
-         "-p", "suite.condition:=near-congested", "-p", "suite.strategy:=risk",
-         "-p", "suite.seed:=2", "-p", "sim_bridge:warm_up_s:=60",
-         "-p", "sim_bridge:max_run_s:=40", "-p", "sim_bridge:backend:=sumo"],
+        [str(BIN_DIR / "riskmerge"), "run", "--scenario", "merge",
+         "--condition", "near-congested", "--strategy", "risk", "--seed", "2",
+         "--warm-up", "60", "--duration", "40", "--backend", "sumo"],
         env=env(), capture_output=True, text=True, timeout=300)
     assert ref.returncode == 0, ref.stderr
     ref = json.loads(ref.stdout.strip().splitlines()[-1])

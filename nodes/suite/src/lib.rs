@@ -14,7 +14,7 @@
 //!   stamped t_k. Each stage therefore runs once per step on the same inputs as in the
 //!   in-process runner, so a run is deterministic and identical to it. A node that receives
 //!   an input stamp it has already processed re-publishes its cached outputs (sim_bridge
-//!   resends step k after `suite.resend_s` without an answer), which heals lost samples at
+//!   resends step k after its `resend_s` without an answer), which heals lost samples at
 //!   start-up; no stage ever runs twice for one stamp.
 //! - **realtime**: `sim_bridge` steps at `suite.rate_hz` on the wall clock (missed steps
 //!   counted and reported) and applies the newest command; the other nodes process each

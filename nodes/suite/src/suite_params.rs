@@ -246,8 +246,9 @@ pub fn load_embedded<C: NodeConfig>(
         defaults,
         C::TAG_KEY,
     )?;
-    // The shared keys may reach this node through `/**`.
+    // The shared keys may reach this node through `/**` (the suite's and the map's).
     let _ = take_group(&mut set, "suite");
+    let _ = take_group(&mut set, "map");
     set.remove("use_sim_time");
     from_params::<C>(&set)
 }
