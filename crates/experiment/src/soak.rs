@@ -390,7 +390,12 @@ mod tests {
             perception: PerceptionKind::GroundTruth,
         };
         let e = run_soak(&s, &ExperimentConfig::default(), 1, &|_| {});
-        assert!(matches!(e, Err(ExperimentError::StrategyMismatch { .. })));
+        assert!(matches!(
+            e,
+            Err(ExperimentError::Run(
+                riskmerge_run::RunError::StrategyMismatch { .. }
+            ))
+        ));
     }
 
     #[test]

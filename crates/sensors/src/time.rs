@@ -49,7 +49,10 @@ mod tests {
         let t = to_ros_time(0.999_999_999_9);
         assert_eq!((t.sec, t.nanosec), (1, 0));
         assert!((from_ros_time(&to_ros_time(7.25)) - 7.25).abs() < 1e-12);
-        assert_eq!(to_ros_time(f64::NAN), Time::default());
+        assert_eq!(
+            to_ros_time(f64::NAN),
+            riskmerge_msgs::builtin_interfaces::msg::Time::default()
+        );
     }
 
     #[test]

@@ -293,32 +293,24 @@ mod tests {
         assert_eq!(m, riskmerge_run::ExperimentConfig::default().monitor());
     }
 
+    /// The error of configuring with `a` (which must fail: `what`).
+    fn fails(a: &RosArgs, what: &str) -> Fail {
+        match configure_for("/sim_bridge", "sim_bridge", a) {
+            Ok(_) => panic!("configured despite {what}"),
+            Err(e) => e,
+        }
+    }
+
     #[test]
     fn bad_keys_and_values_are_named() {
-        let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "sed:=3"]))
-            .err()
-            .expect("unknown key");
+        let e = fails(&args(&["-p", "sed:=3"]), "unknown key");
         assert!(e.1.contains("sed"), "{}", e.1);
         assert_eq!(e.0, 2);
-        let e = configure_for(
-            "/sim_bridge",
-            "sim_bridge",
-            &args(&["-p", "monitor.speed_window_s:=0.0"]),
-        )
-        .err()
-        .expect("range");
+        let e = fails(&args(&["-p", "monitor.speed_window_s:=0.0"]), "range");
         assert!(e.1.contains("monitor.speed_window_s"), "{}", e.1);
-        let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "strategy:=ttc"]))
-            .err()
-            .expect("mismatch");
+        let e = fails(&args(&["-p", "strategy:=ttc"]), "mismatch");
         assert!(e.1.contains("strategy") && e.1.contains("merge"), "{}", e.1);
-        let e = configure_for(
-            "/sim_bridge",
-            "sim_bridge",
-            &args(&["-p", "map.lane_width_m:=-1.0"]),
-        )
-        .err()
-        .expect("map");
+        let e = fails(&args(&["-p", "map.lane_width_m:=-1.0"]), "map");
         assert!(e.1.contains("map.lane_width_m"), "{}", e.1);
     }
 
@@ -337,9 +329,8 @@ mod tests {
             1,
         )
         .expect("simulator");
-        let e = check_map("/sim_bridge", &MapConfig::lane_change(), sim.road())
-            .err()
-            .expect("differs");
+        let e =
+            check_map("/sim_bridge", &MapConfig::lane_change(), sim.road()).expect_err("differs");
         assert!(
             e.1.contains("map.lowest_lane") && e.1.contains("map.merge_end_x_m"),
             "{}",
