@@ -10,7 +10,8 @@
   config/risk_assessment.param.yaml) and must equal the risk node's; `ddsls -a` lists every
   node's topics with the ROS 2 type names.
 
-Needs `cargo build --workspace --bins` (RISKMERGE_BIN_DIR = its target/debug).
+Needs `cargo build --workspace --bins` (RISKMERGE_BIN_DIR = its
+target/debug).
 """
 
 from __future__ import annotations

@@ -286,33 +286,37 @@ mod tests {
         assert_eq!(m, riskmerge_run::ExperimentConfig::default().monitor());
     }
 
+    /// The error of configuring with `a` (which must fail: `what`).
+    fn fails(a: &RosArgs, what: &str) -> NodeError {
+        match configure_for("/sim_bridge", "sim_bridge", a) {
+            Ok(_) => panic!("configured despite {what}"),
+            Err(e) => e,
+        }
+    }
+
     #[test]
     fn bad_keys_and_values_are_named() {
-        let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "sed:=3"]))
-            .err()
-            .expect("unknown key");
+        let e = fails(&args(&["-p", "sed:=3"]), "unknown key");
         assert!(e.to_string().contains("sed"), "{}", e.to_string());
         assert_eq!(e.exit_code(), 2);
-        let e = configure_for(
-            "/sim_bridge",
-            "sim_bridge",
-            &args(&["-p", "monitor.speed_window_s:=0.0"]),
-        )
-        .err()
-        .expect("range");
-        assert!(e.to_string().contains("monitor.speed_window_s"), "{}", e.to_string());
-        let e = configure_for("/sim_bridge", "sim_bridge", &args(&["-p", "strategy:=ttc"]))
-            .err()
-            .expect("mismatch");
-        assert!(e.to_string().contains("strategy") && e.to_string().contains("merge"), "{}", e.to_string());
-        let e = configure_for(
-            "/sim_bridge",
-            "sim_bridge",
-            &args(&["-p", "map.lane_width_m:=-1.0"]),
-        )
-        .err()
-        .expect("map");
-        assert!(e.to_string().contains("map.lane_width_m"), "{}", e.to_string());
+        let e = fails(&args(&["-p", "monitor.speed_window_s:=0.0"]), "range");
+        assert!(
+            e.to_string().contains("monitor.speed_window_s"),
+            "{}",
+            e.to_string()
+        );
+        let e = fails(&args(&["-p", "strategy:=ttc"]), "mismatch");
+        assert!(
+            e.to_string().contains("strategy") && e.to_string().contains("merge"),
+            "{}",
+            e.to_string()
+        );
+        let e = fails(&args(&["-p", "map.lane_width_m:=-1.0"]), "map");
+        assert!(
+            e.to_string().contains("map.lane_width_m"),
+            "{}",
+            e.to_string()
+        );
     }
 
     #[test]
@@ -330,10 +334,11 @@ mod tests {
             1,
         )
         .expect("simulator");
-        let e = check_map("/sim_bridge", &MapConfig::lane_change(), sim.road())
-            .expect_err("differs");
+        let e =
+            check_map("/sim_bridge", &MapConfig::lane_change(), sim.road()).expect_err("differs");
         assert!(
-            e.to_string().contains("map.lowest_lane") && e.to_string().contains("map.merge_end_x_m"),
+            e.to_string().contains("map.lowest_lane")
+                && e.to_string().contains("map.merge_end_x_m"),
             "{}",
             e.to_string()
         );
