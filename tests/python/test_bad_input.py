@@ -10,8 +10,8 @@ of `/perception/surroundings` in which good messages alternate with hostile ones
 It asserts that every process stays up, no command is non-finite, a command answering a
 hostile message is the hold command (straight wheels, comfortable braking), no posterior is
 published for a hostile message while every good one gets its posterior, and the nodes'
-`/diagnostics` count the rejected and malformed samples. Needs `cargo build -p
-riskmerge_suite --bins`.
+`/diagnostics` count the rejected and malformed samples. Needs `cargo build --workspace
+--bins`.
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ import test_nodes as suite
 REPO = dds.REPO
 BIN = dds.BIN_DIR
 CFG = REPO / "config"
-SAFE_DECEL = suite.shipped_params("suite.param.yaml", "/**")["suite"]["safe_decel_mps2"]
+SAFE_DECEL = suite.shipped_params("controller.param.yaml", "controller")["fail_safe"]["safe_decel_mps2"]
 
 
 def default_of(cls: Any) -> Any:
@@ -120,12 +120,10 @@ Garbage = make_idl_struct("Garbage", "riskmerge_msgs::msg::dds_::Surroundings_",
 
 
 def node_cmd(name: str) -> list[str]:
+    """Each node reads only its own file, the shared suite file and the scenario's map."""
     args = [str(BIN / name), "--ros-args", "--params-file", str(CFG / "suite.param.yaml"),
             "-p", "suite.clock_mode:=realtime", "-p", "use_sim_time:=false",
-            "--params-file", str(CFG / "sim_bridge.param.yaml")]
-    if name == "risk_assessment":
-        args += ["--params-file", str(CFG / "planner.param.yaml"),
-                 "--params-file", str(CFG / "controller.param.yaml")]
+            "--params-file", str(CFG / "map" / "merge.param.yaml")]
     args += ["--params-file", str(CFG / f"{name}.param.yaml")]
     return args
 
@@ -138,7 +136,7 @@ def test_hostile_surroundings_are_rejected_and_nothing_non_finite_comes_out(tmp_
     names = ["risk_assessment", "planner", "controller"]
     missing = [n for n in names if not (BIN / n).is_file()]
     if missing:
-        pytest.fail(f"missing {missing} in {BIN}: cargo build -p riskmerge_suite --bins")
+        pytest.fail(f"missing {missing} in {BIN}: cargo build --workspace --bins")
     qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=500)),
               Policy.Durability.Volatile, Policy.History.KeepLast(2000), dds.XCDR1)
     dp = DomainParticipant(suite.DOMAIN_ID)

@@ -1,7 +1,5 @@
 //! The publishers of one simulation step and the messages they write.
 
-use riskmerge_experiment::PerceptionKind;
-use riskmerge_experiment::source::{GroundTruth, PerceptionSource};
 use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{
@@ -9,15 +7,17 @@ use riskmerge_msgs::riskmerge_msgs::msg::{
 };
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_risk_assessment::stage::sec_to_stamp;
+use riskmerge_msgs::time::from_sec;
+use riskmerge_node::NodeError;
+use riskmerge_node::topics;
 use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
+use riskmerge_run::PerceptionKind;
+use riskmerge_run::RunSpec;
+use riskmerge_run::source::{GroundTruth, PerceptionSource};
 use riskmerge_sim_bridge::SensorSuite;
 use riskmerge_sim_bridge::TrafficBackend;
-use riskmerge_suite::runtime::Fail;
-use riskmerge_suite::suite_params::SuiteParams;
-use riskmerge_suite::topics;
 
-use crate::Setup;
+use crate::params::Setup;
 
 /// Publishers of one step's messages.
 pub struct Outputs {
@@ -73,13 +73,13 @@ fn traffic_state(sim: &dyn TrafficBackend, step: u64, header: &Header) -> Traffi
 }
 
 impl Outputs {
-    pub fn new(node: &mut NodeHandle, setup: &Setup) -> Result<Self, Fail> {
+    pub fn new(node: &mut NodeHandle, setup: &Setup) -> Result<Self, NodeError> {
         let q = topics::pipeline;
-        let sensors = match setup.suite.perception {
+        let sensors = match setup.run.perception {
             PerceptionKind::GroundTruth => None,
             PerceptionKind::Sensors => {
-                let suite = SensorSuite::new(&setup.sensors, setup.suite.sensor_seed)
-                    .map_err(|e| Fail(2, format!("sensors configuration: {e}")))?;
+                let suite = SensorSuite::new(&setup.sensors, setup.run.sensor_seed)
+                    .map_err(|e| NodeError::Config(format!("sensors configuration: {e}")))?;
                 let mut radars = Vec::new();
                 for (cfg, topic) in setup.sensors.radars.all().iter().zip(topics::RADARS) {
                     radars.push((cfg.frame_id.clone(), node.publisher(topic, q())?));
@@ -94,7 +94,7 @@ impl Outputs {
                 })
             }
         };
-        let surroundings = match setup.suite.perception {
+        let surroundings = match setup.run.perception {
             PerceptionKind::GroundTruth => Some(node.publisher(topics::SURROUNDINGS, q())?),
             PerceptionKind::Sensors => None,
         };
@@ -113,8 +113,8 @@ impl Outputs {
         sim: &dyn TrafficBackend,
         step: u64,
         source: &mut GroundTruth,
-    ) -> Result<StepMessages, Fail> {
-        let stamp = sec_to_stamp(sim.time());
+    ) -> Result<StepMessages, NodeError> {
+        let stamp = from_sec(sim.time());
         let header = Header {
             stamp: stamp.clone(),
             frame_id: "map".to_owned(),
@@ -127,7 +127,7 @@ impl Outputs {
             m.surroundings = Some(
                 source
                     .surroundings(sim, &stamp)
-                    .map_err(|e| Fail(1, format!("ground-truth surroundings: {e}")))?,
+                    .map_err(|e| NodeError::Run(format!("ground-truth surroundings: {e}")))?,
             );
         }
         if let Some(s) = &mut self.sensors {
@@ -146,7 +146,7 @@ impl Outputs {
     }
 
     /// Publishes a step's messages, `/clock` last (perception steps on `/clock`).
-    pub fn publish(&self, m: &StepMessages, now: RosTime) -> Result<(), Fail> {
+    pub fn publish(&self, m: &StepMessages, now: RosTime) -> Result<(), NodeError> {
         self.truth.publish(m.truth.clone())?;
         if let (Some(p), Some(s)) = (&self.surroundings, &m.surroundings) {
             p.publish(s.clone())?;
@@ -176,19 +176,19 @@ impl Outputs {
     pub fn event(
         &self,
         sim: &dyn TrafficBackend,
-        suite: &SuiteParams,
+        spec: &RunSpec,
         event: u8,
         detail: String,
-    ) -> Result<(), Fail> {
+    ) -> Result<(), NodeError> {
         self.events.publish(ManeuverEvent {
             header: Header {
-                stamp: sec_to_stamp(sim.time()),
+                stamp: from_sec(sim.time()),
                 frame_id: String::new(),
             },
             event,
-            scenario: suite.label(),
-            strategy: suite.strategy.name().to_owned(),
-            seed: suite.seed,
+            scenario: spec.label(),
+            strategy: spec.strategy.name().to_owned(),
+            seed: spec.seed,
             other_vehicle_id: 0,
             detail,
         })?;
