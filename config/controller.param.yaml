@@ -39,3 +39,8 @@ controller:
       brake_decel_mps2: 6.0       # m/s²: braking the AV then applies (<= idm.max_decel)
       min_gap_m: 2.0              # m: gap left once the AV stopped closing
       time_constant_s: 1.0        # s: approach to the speed limit
+    fail_safe:                    # missing or stale input (controller stage) [choice]
+      planner_timeout_s: 0.1      # s (node clock): a planner state older than this is stale (safe
+                                  #    state: keep the lane, decelerate); in real time, no
+                                  #    surroundings for this long is perception silent (hold)
+      safe_decel_mps2: 1.7        # m/s², deceleration of the safe state and the hold command

@@ -21,7 +21,5 @@
       start_timeout_s: 30.0     # the other nodes must be discovered within this
       resend_s: 0.5             # lockstep: resend an unanswered step after this
       rate_hz: 50.0             # realtime: simulation / control rate (Hz)
-      planner_timeout_s: 0.1    # controller: a planner state older than this (sim s) is stale
-      safe_decel_mps2: 1.7      # controller fail-safe deceleration (m/s², comfortable)
       node_silence_s: 3.0       # sim_bridge: a node silent on /diagnostics this long (wall s) is
                                 #   reported dead (ERROR, check `nodes`); nodes report every second

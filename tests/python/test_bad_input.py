@@ -1,22 +1,26 @@
 """Bad input at the node boundary over DDS (issue 7): a Cyclone DDS participant feeds the
 running `risk_assessment`, `planner` and `controller` processes (real-time mode) a stream
-of `/perception/surroundings` in which good messages alternate with hostile ones:
+of `/perception/surroundings` in which good messages alternate with the cases of
+`tests/data/hostile_inputs.json` — the table the in-process runner's test
+(`crates/experiment/tests/hostile_inputs.rs`) feeds through the same stages:
 
-- NaN and infinite values, gaps of 1e9 m, speeds of -50 m/s, an empty frame id, a stamp
-  going backwards, 100,000 stale-stream names;
-- samples that are not a `Surroundings` at all (another struct under the same type name, so
-  the bytes do not decode: malformed CDR).
+- NaN and infinite values, gaps of 1e9 m, speeds of -50 m/s, an empty frame id, 100,000
+  stale-stream names, ... (verdict `reject`), and plausible edge cases (verdict `accept`);
+- a stamp going backwards, and samples that are not a `Surroundings` at all (another struct
+  under the same type name, so the bytes do not decode: malformed CDR).
 
 It asserts that every process stays up, no command is non-finite, a command answering a
-hostile message is the hold command (straight wheels, comfortable braking), no posterior is
-published for a hostile message while every good one gets its posterior, and the nodes'
-`/diagnostics` count the rejected and malformed samples. Needs `cargo build -p
-riskmerge_suite --bins`.
+rejected message is the hold command (straight wheels, comfortable braking) and the
+planner's state for it knows nothing (`current_lane` -1), no posterior is published for a
+rejected message while every good or accepted one gets its posterior, and the nodes'
+`/diagnostics` count the rejected and malformed samples. The verdicts are the table's,
+written by hand. Needs `cargo build -p riskmerge_suite --bins`.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import os
 import signal
@@ -42,7 +46,9 @@ import test_nodes as suite
 REPO = dds.REPO
 BIN = dds.BIN_DIR
 CFG = REPO / "config"
-SAFE_DECEL = suite.shipped_params("suite.param.yaml", "/**")["suite"]["safe_decel_mps2"]
+SAFE_DECEL = suite.shipped_params("controller.param.yaml", "controller")["fail_safe"]["safe_decel_mps2"]
+TABLE = json.loads((REPO / "tests" / "data" / "hostile_inputs.json").read_text())
+CASES = TABLE["cases"]
 
 
 def default_of(cls: Any) -> Any:
@@ -82,38 +88,36 @@ def stamp(k: int) -> Any:
     return dds.Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
+def assign(s: Any, path: str, value: Any) -> None:
+    """Sets the field at dotted `path` of message `s` (the table's conventions)."""
+    *parents, leaf = path.split(".")
+    for p in parents:
+        s = getattr(s, p)
+    if leaf == "stale_sensors":
+        value = [f"{value['prefix']}{i}" for i in range(value["count"])]
+    elif isinstance(value, str) and value in ("NaN", "inf", "-inf"):
+        value = float(value)
+    elif isinstance(value, (int, float)) and not isinstance(value, bool) and \
+            isinstance(getattr(s, leaf), float):
+        value = float(value)
+    setattr(s, leaf, value)
+
+
 def good(k: int) -> Any:
     s = default_of(dds.TYPES["riskmerge_msgs/Surroundings"])
-    s.header = dds.Header(stamp=stamp(k), frame_id="base_link")
-    s.ego_speed_mps, s.lane_index = 25.0, 0
-    s.cross_track_error_m, s.remaining_distance_valid, s.remaining_distance_m = 0.1, True, 90.0
-    s.lead.present, s.lead.gap_m, s.lead.speed_mps, s.lead.length_m = True, 20.0, 24.0, 4.8
-    s.lead.relative_position.x, s.lead.relative_position.y = 24.9, 3.7
-    s.lag.present, s.lag.gap_m, s.lag.speed_mps, s.lag.length_m = True, 30.0, 26.0, 4.8
-    s.lag.relative_position.x, s.lag.relative_position.y = -34.9, 3.7
+    for path, value in TABLE["base"].items():
+        assign(s, path, value)
+    s.header.stamp = stamp(k)
     return s
 
 
-def hostile(k: int, kind: str) -> Any:
+def case(k: int, c: dict[str, Any]) -> Any:
     s = good(k)
-    if kind == "nan_gap":
-        s.lead.gap_m = math.nan
-    elif kind == "inf_speed":
-        s.ego_speed_mps = math.inf
-    elif kind == "huge_gap":
-        s.lag.gap_m = 1e9
-    elif kind == "negative_speed":
-        s.lead.speed_mps = -50.0
-    elif kind == "empty_frame":
-        s.header.frame_id = ""
-    elif kind == "many_stale":
-        s.stale_sensors = [f"s{i}" for i in range(100_000)]
-    else:
-        raise ValueError(kind)
+    for path, value in c["set"].items():
+        assign(s, path, value)
     return s
 
 
-HOSTILE = ["nan_gap", "inf_speed", "huge_gap", "negative_speed", "empty_frame", "many_stale"]
 # A different struct under Surroundings' type name: its bytes are not a Surroundings.
 Garbage = make_idl_struct("Garbage", "riskmerge_msgs::msg::dds_::Surroundings_",
                           {"data": t.sequence[t.uint8]})
@@ -123,9 +127,6 @@ def node_cmd(name: str) -> list[str]:
     args = [str(BIN / name), "--ros-args", "--params-file", str(CFG / "suite.param.yaml"),
             "-p", "suite.clock_mode:=realtime", "-p", "use_sim_time:=false",
             "--params-file", str(CFG / "sim_bridge.param.yaml")]
-    if name == "risk_assessment":
-        args += ["--params-file", str(CFG / "planner.param.yaml"),
-                 "--params-file", str(CFG / "controller.param.yaml")]
     args += ["--params-file", str(CFG / f"{name}.param.yaml")]
     return args
 
@@ -150,6 +151,8 @@ def test_hostile_surroundings_are_rejected_and_nothing_non_finite_comes_out(tmp_
     readers = {
         "risk": DataReader(dp, Topic(dp, "rt/risk/merge", dds.TYPES["riskmerge_msgs/MergeRisk"]),
                            qos=qos),
+        "state": DataReader(dp, Topic(dp, "rt/planner/state",
+                                      dds.TYPES["riskmerge_msgs/PlannerState"]), qos=qos),
         "command": DataReader(dp, Topic(dp, "rt/control/command",
                                         dds.TYPES["ackermann_msgs/AckermannDriveStamped"]), qos=qos),
         "diagnostics": DataReader(dp, Topic(dp, "rt/diagnostics",
@@ -172,14 +175,16 @@ def test_hostile_surroundings_are_rejected_and_nothing_non_finite_comes_out(tmp_
             time.sleep(0.05)
         assert len(writer.get_matched_subscriptions()) >= 3, "the nodes did not subscribe"
         time.sleep(0.5)
-        good_ks, bad_ks = [], []
+        good_ks, bad_ks, ok_ks = [], [], []
         k = 0
-        for rnd in range(3):
-            for kind in HOSTILE:
+        for rnd in range(2):
+            for c in CASES:
                 writer.write(good(k)); good_ks.append(k); k += 1
                 time.sleep(0.02)
-                writer.write(hostile(k, kind)); bad_ks.append(k); k += 1
-                time.sleep(0.05 if kind == "many_stale" else 0.02)
+                writer.write(case(k, c))
+                (bad_ks if c["verdict"] == "reject" else ok_ks).append(k)
+                k += 1
+                time.sleep(0.05 if "stale_sensors" in c["set"] else 0.02)
                 garbage_w.write(Garbage(data=list(range(37))))
                 time.sleep(0.02)
                 drain()
@@ -205,11 +210,21 @@ def test_hostile_surroundings_are_rejected_and_nothing_non_finite_comes_out(tmp_
         drain()
     for n, p in procs.items():
         assert p.returncode == 0, f"{n} exited {p.returncode}"
-    # Posteriors: one per good message, none for a hostile one.
+    assert bad_ks and ok_ks, "the table has both verdicts"
+    # Posteriors: one per good or accepted message, none for a rejected one.
     k0 = stamp_ns(dds.Header(stamp=stamp(0), frame_id=""))
     risk_ks = {(stamp_ns(r.header) - k0) // 20_000_000 for r in got["risk"]}
-    assert set(good_ks) <= risk_ks, sorted(set(good_ks) - risk_ks)
+    assert set(good_ks + ok_ks) <= risk_ks, sorted(set(good_ks + ok_ks) - risk_ks)
     assert not (set(bad_ks) & risk_ks), sorted(set(bad_ks) & risk_ks)
+    # Planner: a rejected message's cycle runs on nothing known (lane unknown).
+    states = {(stamp_ns(p.header) - k0) // 20_000_000: p for p in got["state"]}
+    answered = [k for k in bad_ks if k in states]
+    assert len(answered) >= len(bad_ks) - 2, sorted(set(bad_ks) - set(states))
+    for k in answered:
+        assert states[k].current_lane == -1, (k, states[k])
+    for k in good_ks:
+        if k in states:
+            assert states[k].current_lane == TABLE["base"]["lane_index"], (k, states[k])
     # Commands: all finite; a hostile message's is the hold command.
     cmds = {(stamp_ns(c.header) - k0) // 20_000_000: c for c in got["command"]}
     assert cmds, "no command"

@@ -56,7 +56,7 @@ STATE = suite.msg_constants("riskmerge_msgs", "PlannerState")
 # controller's fail-safe deceleration, from the shipped parameter files.
 _PLANNER = suite.shipped_params("planner.param.yaml", "planner")
 FRESH_S = _PLANNER["freshness_cycles"] * _PLANNER["input_period_s"]
-SAFE_DECEL = suite.shipped_params("suite.param.yaml", "/**")["suite"]["safe_decel_mps2"]
+SAFE_DECEL = suite.shipped_params("controller.param.yaml", "controller")["fail_safe"]["safe_decel_mps2"]
 WARM_UP_S = 20.0
 RUN = ["--clock", "realtime", "--condition", "congested", "--seed", "3",
        "--warm-up", str(WARM_UP_S), "--duration", "30", "--timeout", "240"]

@@ -27,7 +27,6 @@
 
 pub mod calibration;
 pub mod compare;
-pub mod controller;
 pub mod error;
 pub mod metrics;
 pub mod monitor;

@@ -2,18 +2,25 @@
 //! sim → perception source → risk stage → planner stage → controller stage → sim, on the
 //! traffic backend of [`ExperimentConfig::backend`] (built-in or SUMO).
 //!
-//! Every stage sees exactly the messages a node would receive; the command reaches the
-//! simulator through `AckermannDriveStamped` (its `f32` fields), as over DDS.
+//! Every stage sees exactly the messages a node would receive, through the same entry
+//! points the DDS nodes call ([`Stack::step`]: `RiskStage::step`, `PlannerStage::step`,
+//! `ControllerStage::step`, each with its own plausibility check and fail-safe policy);
+//! the command reaches the simulator through `AckermannDriveStamped` (its `f32` fields),
+//! as over DDS.
 
+use riskmerge_control::stage::{ControlStep, ControllerStage};
+use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
+use riskmerge_msgs::builtin_interfaces::msg::Time;
+use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
 use riskmerge_planner::config::{LaneChangeStrategy, MergeStrategy, Scenario};
-use riskmerge_planner::stage::{PlannerStage, StageConfig};
+use riskmerge_planner::stage::{PlannerStage, StageConfig, StageOutput};
 use riskmerge_planner::{PlannerConfig, config::CriticalGaps};
+use riskmerge_risk_assessment::RiskError;
 use riskmerge_risk_assessment::stage::{RiskStage, sec_to_stamp};
 use riskmerge_sim_bridge::{
-    EgoCommand, EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, open_backend,
+    EgoCommand, EgoMission, ScenarioConfig, ScenarioKind, StepOutcome, TrafficBackend, open_backend,
 };
 
-use crate::controller::ControllerStage;
 use crate::error::ExperimentError;
 use crate::monitor::RunMonitor;
 use crate::perturb::Perturbation;
@@ -75,6 +82,105 @@ pub fn planner_config(
     Ok(p)
 }
 
+/// The AV stack of one run: the risk, planner and controller stages, set up from the run
+/// specification and the node configurations, chained as the DDS nodes chain them.
+#[derive(Debug)]
+pub struct Stack {
+    risk: RiskStage,
+    planner: PlannerStage,
+    controller: ControllerStage,
+}
+
+/// One cycle of a [`Stack`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cycle {
+    /// `/risk/merge`: `None` when the risk stage rejected the input (the planner then sees
+    /// no risk for this cycle, as over DDS).
+    pub risk: Option<MergeRisk>,
+    /// The planner stage's output (`/planner/state`, `/planner/events`,
+    /// `/risk/lane_change`).
+    pub planner: StageOutput,
+    /// `/control/command`.
+    pub command: AckermannDriveStamped,
+}
+
+/// [`Cycle`] with every stage's verdict, for tests of the fail-safe policies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleDetail {
+    /// The risk stage's result.
+    pub risk: Result<MergeRisk, RiskError>,
+    /// The planner stage's output.
+    pub planner: StageOutput,
+    /// The controller stage's result.
+    pub control: ControlStep,
+}
+
+impl Stack {
+    /// The stack of `spec` on `sim` with `cfg`'s node configurations; `gaps` are the
+    /// critical gaps of a gap strategy.
+    pub fn new(
+        spec: &RunSpec,
+        cfg: &ExperimentConfig,
+        sim: &dyn TrafficBackend,
+        gaps: Option<CriticalGaps>,
+    ) -> Result<Self, ExperimentError> {
+        let pcfg = planner_config(spec, &cfg.planner, &sim.mission())?;
+        let stage_cfg = StageConfig {
+            ego_length_m: cfg.controller.vehicle.length,
+            neighbour_length_m: cfg.neighbour_length_m,
+            scenario_label: spec.label(),
+            seed: spec.seed,
+        };
+        let mut planner = PlannerStage::new(pcfg, stage_cfg)?;
+        if let Some(g) = gaps {
+            planner.set_critical_gaps(g);
+        }
+        Ok(Stack {
+            risk: RiskStage::new(cfg.risk.clone())?,
+            planner,
+            // TODO(map): the lane width comes from `riskmerge_map::MapConfig` once that
+            // crate is on this branch; until then from the scenario's road.
+            controller: ControllerStage::new(&cfg.controller, sim.config().road.lane_width)?,
+        })
+    }
+
+    /// A stack of ready stages (tests feeding hand-made messages).
+    pub fn from_stages(
+        risk: RiskStage,
+        planner: PlannerStage,
+        controller: ControllerStage,
+    ) -> Self {
+        Stack {
+            risk,
+            planner,
+            controller,
+        }
+    }
+
+    /// One cycle on surroundings `s` at `stamp` (the simulator's clock, which is every
+    /// node's clock in lockstep).
+    pub fn step(&mut self, s: &Surroundings, stamp: &Time) -> Cycle {
+        let d = self.step_detail(s, stamp);
+        Cycle {
+            risk: d.risk.ok(),
+            planner: d.planner,
+            command: d.control.command,
+        }
+    }
+
+    /// [`Stack::step`] with every stage's verdict.
+    pub fn step_detail(&mut self, s: &Surroundings, stamp: &Time) -> CycleDetail {
+        let risk = self.risk.step(s);
+        let planner = self.planner.step(Some(s), risk.as_ref().ok(), stamp);
+        let control = self.controller.step(s, Some(&planner.state), stamp);
+        CycleDetail {
+            risk,
+            planner,
+            control,
+        }
+    }
+}
+
 /// Runs one specification to its end with the given critical gaps (merge gap strategies),
 /// on the backend `cfg.backend` (opened in the calling thread, which must be the one that
 /// steps it: a SUMO child dies with the thread that started it).
@@ -111,19 +217,7 @@ pub fn run_perturbed(
         )?),
     };
     let mission = sim.mission();
-    let pcfg = planner_config(spec, &cfg.planner, &mission)?;
-    let stage_cfg = StageConfig {
-        ego_length_m: cfg.controller.vehicle.length,
-        neighbour_length_m: cfg.neighbour_length_m,
-        scenario_label: spec.label(),
-        seed: spec.seed,
-    };
-    let mut planner = PlannerStage::new(pcfg, stage_cfg)?;
-    if let Some(g) = gaps {
-        planner.set_critical_gaps(g);
-    }
-    let mut risk = RiskStage::new(cfg.risk.clone())?;
-    let mut controller = ControllerStage::new(&cfg.controller, scfg.road.lane_width)?;
+    let mut stack = Stack::new(spec, cfg, sim.as_ref(), gaps)?;
     let mut monitor = RunMonitor::new(*spec, cfg, &scfg, &mission);
     let mut final_state: u8;
     let mut step: u64 = 0;
@@ -137,10 +231,13 @@ pub fn run_perturbed(
         let now = sim.time();
         let stamp = sec_to_stamp(now);
         let s = source.surroundings(sim.as_ref(), &stamp)?;
-        // A non-finite perception value skips this risk message (the planner then sees
-        // the previous one age, as over DDS); ground truth is always finite.
-        let r = risk.step(&s).ok();
-        let p = planner.step(Some(&s), r.as_ref(), &stamp);
+        // An implausible or non-finite perception value skips this risk message (the
+        // planner then runs without it, as over DDS); ground truth is always plausible.
+        let Cycle {
+            planner: p,
+            command: cmd,
+            ..
+        } = stack.step(&s, &stamp);
         if p.output.fail_safe.is_some() {
             fail_safe_cycles += 1;
             fail_safe_after_start += u64::from(inputs_seen);
@@ -150,7 +247,6 @@ pub fn run_perturbed(
         }
         monitor.events(step, now, &p.events);
         monitor.sample(sim.as_ref(), step);
-        let cmd = controller.step(&s, &p.state, &stamp);
         final_state = p.state.state;
         if monitor.finished(now) {
             break;

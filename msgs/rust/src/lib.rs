@@ -18,6 +18,7 @@
 #![warn(missing_docs)]
 
 mod cdr;
+pub mod checks;
 mod registry;
 pub mod samples;
 mod support;

@@ -1,5 +1,6 @@
 //! Typed configuration of the controller node (`config/controller.param.yaml`,
-//! `controller: ros__parameters: {vehicle, idm, mpc, cut_in}`), with METHOD §5/§6 defaults.
+//! `controller: ros__parameters: {vehicle, idm, mpc, cut_in, fail_safe}`), with METHOD §5/§6
+//! defaults.
 
 use riskmerge_dynamics::bicycle::BicycleParams;
 use riskmerge_dynamics::idm::IdmParams;
@@ -148,6 +149,42 @@ impl Default for MpcConfig {
     }
 }
 
+/// What the controller does on missing or stale input ([`crate::stage`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FailSafeConfig {
+    /// A planner state older than this at the node's clock is stale, and so are the
+    /// surroundings in real time when none came for this long (s, node clock).
+    pub planner_timeout_s: f64,
+    /// Deceleration of the safe state and of the hold command (m/s², positive;
+    /// comfortable braking).
+    pub safe_decel_mps2: f64,
+}
+
+impl Default for FailSafeConfig {
+    fn default() -> Self {
+        FailSafeConfig {
+            planner_timeout_s: 0.1,
+            safe_decel_mps2: 1.7,
+        }
+    }
+}
+
+impl FailSafeConfig {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        let t = self.planner_timeout_s;
+        check("fail_safe.planner_timeout_s", t, t > 0.0, "> 0 s")?;
+        let d = self.safe_decel_mps2;
+        check(
+            "fail_safe.safe_decel_mps2",
+            d,
+            (0.1..=9.0).contains(&d),
+            "in [0.1, 9] m/s²",
+        )
+    }
+}
+
 /// The whole controller configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -160,6 +197,8 @@ pub struct ControllerConfig {
     pub mpc: MpcConfig,
     /// Defensive speed next to a merge lane ([`crate::cut_in`]).
     pub cut_in: CutInConfig,
+    /// Missing or stale input ([`crate::stage`]).
+    pub fail_safe: FailSafeConfig,
 }
 
 /// Checks every field of the vehicle geometry.
@@ -259,7 +298,8 @@ impl ControllerConfig {
         validate_vehicle(&self.vehicle)?;
         self.idm.validate()?;
         self.mpc.validate()?;
-        self.cut_in.validate(self.idm.max_decel)
+        self.cut_in.validate(self.idm.max_decel)?;
+        self.fail_safe.validate()
     }
 }
 

@@ -20,20 +20,26 @@
 //! controller would save nothing, and one controller means no switching transient between
 //! lane keeping and the start of a merge or lane change.
 //!
-//! Nothing here knows about ROS or clocks: each controller is a struct with `step(&input) ->
-//! output`; solver outcomes are statuses, never errors.
+//! - **The node's stage** ([`stage`]): `Surroundings` + `PlannerState` + `now` → the
+//!   `AckermannDriveStamped` command, with the fail-safe policies (planner silent, implausible
+//!   or non-finite input, perception silent); the DDS node and the in-process runner call it.
+//!
+//! Nothing here reads a clock: each controller is a struct with `step(&input) -> output`
+//! (the stage is given `now`); solver outcomes are statuses, never errors.
 #![warn(missing_docs)]
 
 pub mod config;
-pub mod controller;
 pub mod cut_in;
 pub mod idm;
 pub mod metrics;
 pub mod mpc;
+pub mod stage;
 
-pub use config::{ConfigError, ControllerConfig, IdmConfig, MpcConfig, VehicleConfig};
-pub use controller::{ControlInput, ControlOutput, Controller};
+pub use config::{
+    ConfigError, ControllerConfig, FailSafeConfig, IdmConfig, MpcConfig, VehicleConfig,
+};
 pub use cut_in::CutInConfig;
 pub use idm::{IdmController, IdmInput, IdmLimit, IdmOutput, IdmStatus};
 pub use mpc::{LateralMpc, MpcInput, MpcOutput, MpcStats, MpcStatus};
 pub use riskmerge_dynamics::idm::Leader;
+pub use stage::{ControlStep, ControllerStage, Fallback};

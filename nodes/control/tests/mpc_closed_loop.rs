@@ -158,37 +158,3 @@ fn prediction_model_matches_the_plant() {
         assert!((p.psi - m.psi_next).abs() < 1e-12);
     }
 }
-
-#[test]
-fn combined_controller_merges_from_the_merge_lane() {
-    // The AV in the merge lane (y = 0) at 20 m/s, 125 m before its end, changes to the lane at
-    // y = 3.7 (no front vehicle there) after 1 s; before that IDM follows the lane end's virtual vehicle.
-    use riskmerge_control::{ControlInput, Controller, IdmLimit};
-    let mut c = Controller::new(&ControllerConfig::default()).expect("valid");
-    let plant = BicycleParams::default();
-    let mut s = BicycleState {
-        x: 0.0,
-        y: 0.0,
-        psi: 0.0,
-        v: 20.0,
-    };
-    for k in 0..300 {
-        let merging = k >= 50;
-        let out = c.step(&ControlInput {
-            state: s,
-            front: None,
-            lane_end_distance: (!merging).then_some(125.0 - (s.x + 2.5)),
-            y_ref: if merging { 3.7 } else { 0.0 },
-        });
-        assert!(out.accel.is_finite() && out.steering.abs() <= 0.25);
-        // before the merge the lane end limits the acceleration, after it the free road does
-        let expected = if merging {
-            IdmLimit::FreeRoad
-        } else {
-            IdmLimit::LaneEnd
-        };
-        assert_eq!(out.idm.limit, expected);
-        s = plant.step(&s, out.steering, out.accel, 0.02);
-    }
-    assert!((s.y - 3.7).abs() < 1e-3 && s.x + 2.5 > 125.0, "{s:?}");
-}

@@ -61,7 +61,7 @@ pub struct Neighbour {
 
 /// The vehicles around the AV; `None` = not seen (nothing in sensor range).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct Surroundings {
+pub struct SurroundingsView {
     /// Target lane, downstream (merge: lead; lane change: vehicle 3).
     pub lead: Option<Neighbour>,
     /// Target lane, upstream (merge: lag; lane change: vehicle 1).
@@ -93,7 +93,7 @@ pub struct Hazards {
 
 /// One side of the merge posterior, computed by the risk crate (METHOD.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SideRisk {
+pub struct SideRiskView {
     /// Whether a vehicle was seen on this side (no vehicle = no conflict).
     pub seen: bool,
     /// Posterior crash risk P(risk = 1 | gap) in [0, 1].
@@ -102,11 +102,11 @@ pub struct SideRisk {
 
 /// The merge posteriors for both sides, with the risk node's threshold.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MergeRisk {
+pub struct MergeRiskView {
     /// Lead side.
-    pub lead: SideRisk,
+    pub lead: SideRiskView,
     /// Lag side.
-    pub lag: SideRisk,
+    pub lag: SideRiskView,
     /// Risk threshold the posteriors are compared against (risk_assessment's
     /// `merge.threshold`, 0.5 in the dissertation): one setting, owned by the risk node.
     pub threshold: f64,
@@ -119,23 +119,135 @@ pub struct PlannerInputs {
     /// The AV's own state (perception).
     pub ego: Option<Stamped<EgoState>>,
     /// Surrounding vehicles (perception, radars).
-    pub around: Option<Stamped<Surroundings>>,
+    pub around: Option<Stamped<SurroundingsView>>,
     /// Merge posteriors (risk_assessment); only the merge `risk` strategy needs them.
-    pub risk: Option<Stamped<MergeRisk>>,
+    pub risk: Option<Stamped<MergeRiskView>>,
+}
+
+/// A planner input stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Input {
+    /// The AV's own state ([`EgoState`], from `Surroundings`).
+    Ego,
+    /// The vehicles around the AV ([`SurroundingsView`]).
+    Surroundings,
+    /// The merge posteriors ([`MergeRiskView`]).
+    Risk,
+}
+
+impl std::fmt::Display for Input {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Input::Ego => "ego",
+            Input::Surroundings => "surroundings",
+            Input::Risk => "risk",
+        })
+    }
+}
+
+/// Why a present value is unusable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[serde(rename_all = "snake_case")]
+pub enum Invalid {
+    /// A number is NaN or infinite.
+    #[error("{field} is not finite ({value})")]
+    NotFinite {
+        /// Dotted field name, e.g. `lead.gap_m`.
+        field: String,
+        /// Its value.
+        value: f64,
+    },
+    /// A length that is not positive.
+    #[error("{field} = {value} ≤ 0")]
+    NonPositiveLength {
+        /// Dotted field name, e.g. `ego.length_m`.
+        field: String,
+        /// Its value.
+        value: f64,
+    },
+    /// Perception reports stale sensor streams behind the surroundings.
+    #[error("perception reports {count} stale sensor stream(s)")]
+    StaleSensors {
+        /// How many streams are stale.
+        count: u32,
+    },
+    /// A probability outside [0, 1].
+    #[error("{field} = {value} is not in [0, 1]")]
+    NotProbability {
+        /// Dotted field name, e.g. `risk.lead.posterior`.
+        field: String,
+        /// Its value.
+        value: f64,
+    },
+}
+
+/// Why an input stream's latest value cannot be used at `now`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[serde(rename_all = "snake_case")]
+pub enum InputFault {
+    /// Nothing has arrived yet (or the AV's lane is unknown).
+    #[error("missing")]
+    Missing,
+    /// The stamp is NaN or infinite.
+    #[error("stamp {stamp_s} is not finite")]
+    StampNotFinite {
+        /// The stamp (s).
+        stamp_s: f64,
+    },
+    /// Older than the freshness bound.
+    #[error("stale ({age_s:.3} s old > {max_age_s:.3} s)")]
+    Stale {
+        /// Its age at `now` (s).
+        age_s: f64,
+        /// The bound (s).
+        max_age_s: f64,
+    },
+    /// Further in the future than the freshness bound.
+    #[error("stamp {stamp_s:.3} s is {ahead_s:.3} s in the future")]
+    Future {
+        /// The stamp (s).
+        stamp_s: f64,
+        /// How far ahead of `now` (s).
+        ahead_s: f64,
+    },
+    /// Fresh, but a value is unusable.
+    #[error("{0}")]
+    Invalid(Invalid),
+}
+
+/// An input that blocks a decision, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[error("{input}: {fault}")]
+pub struct Unusable {
+    /// Which input.
+    pub input: Input,
+    /// Why.
+    pub fault: InputFault,
 }
 
 /// Why a value is unusable, or `None` when it is usable.
 pub trait Validate {
     /// A reason naming the offending field, or `None`.
-    fn invalid_reason(&self) -> Option<String>;
+    fn invalid_reason(&self) -> Option<Invalid>;
 }
 
-fn finite(name: &str, v: f64) -> Option<String> {
-    (!v.is_finite()).then(|| format!("{name} is not finite ({v})"))
+fn finite(name: &str, v: f64) -> Option<Invalid> {
+    (!v.is_finite()).then(|| Invalid::NotFinite {
+        field: name.to_owned(),
+        value: v,
+    })
+}
+
+fn positive_length(name: &str, v: f64) -> Option<Invalid> {
+    (v <= 0.0).then(|| Invalid::NonPositiveLength {
+        field: name.to_owned(),
+        value: v,
+    })
 }
 
 impl Validate for EgoState {
-    fn invalid_reason(&self) -> Option<String> {
+    fn invalid_reason(&self) -> Option<Invalid> {
         finite("ego.lateral_offset_m", self.lateral_offset_m)
             .or_else(|| finite("ego.heading_rad", self.heading_rad))
             .or_else(|| finite("ego.speed_mps", self.speed_mps))
@@ -145,31 +257,26 @@ impl Validate for EgoState {
                 self.merge_end_distance_m
                     .and_then(|d| finite("ego.merge_end_distance_m", d))
             })
-            .or_else(|| {
-                (self.length_m <= 0.0).then(|| format!("ego.length_m = {} ≤ 0", self.length_m))
-            })
+            .or_else(|| positive_length("ego.length_m", self.length_m))
     }
 }
 
 impl Neighbour {
-    fn invalid_reason_named(&self, who: &str) -> Option<String> {
+    fn invalid_reason_named(&self, who: &str) -> Option<Invalid> {
         finite(&format!("{who}.gap_m"), self.gap_m)
             .or_else(|| finite(&format!("{who}.speed_mps"), self.speed_mps))
             .or_else(|| finite(&format!("{who}.accel_mps2"), self.accel_mps2))
             .or_else(|| finite(&format!("{who}.length_m"), self.length_m))
-            .or_else(|| {
-                (self.length_m <= 0.0).then(|| format!("{who}.length_m = {} ≤ 0", self.length_m))
-            })
+            .or_else(|| positive_length(&format!("{who}.length_m"), self.length_m))
     }
 }
 
-impl Validate for Surroundings {
-    fn invalid_reason(&self) -> Option<String> {
+impl Validate for SurroundingsView {
+    fn invalid_reason(&self) -> Option<Invalid> {
         if self.stale_sensors > 0 {
-            return Some(format!(
-                "perception reports {} stale sensor stream(s)",
-                self.stale_sensors
-            ));
+            return Some(Invalid::StaleSensors {
+                count: self.stale_sensors,
+            });
         }
         [
             ("lead", self.lead),
@@ -189,48 +296,52 @@ impl Validate for Surroundings {
     }
 }
 
-impl Validate for MergeRisk {
-    fn invalid_reason(&self) -> Option<String> {
+impl Validate for MergeRiskView {
+    fn invalid_reason(&self) -> Option<Invalid> {
+        let probability = |field: &str, value: f64| {
+            (!(0.0..=1.0).contains(&value)).then(|| Invalid::NotProbability {
+                field: field.to_owned(),
+                value,
+            })
+        };
         [("risk.lead", self.lead), ("risk.lag", self.lag)]
             .iter()
-            .find_map(|(who, s)| {
-                (!(0.0..=1.0).contains(&s.posterior))
-                    .then(|| format!("{who}.posterior = {} is not in [0, 1]", s.posterior))
-            })
-            .or_else(|| {
-                (!(0.0..=1.0).contains(&self.threshold))
-                    .then(|| format!("risk.threshold = {} is not in [0, 1]", self.threshold))
-            })
+            .find_map(|(who, s)| probability(&format!("{who}.posterior"), s.posterior))
+            .or_else(|| probability("risk.threshold", self.threshold))
     }
 }
 
 /// The value of `input` if it is present, valid and fresh at `now`: its age
 /// `now − stamp_s` must lie in `[−max_age_s, max_age_s]` (a stamp from the future beyond
-/// the bound is as suspect as a stale one). Otherwise the reason, naming the input.
+/// the bound is as suspect as a stale one). Otherwise why, naming the input.
 pub fn fresh<'a, T: Validate>(
-    name: &str,
+    name: Input,
     input: Option<&'a Stamped<T>>,
     now: f64,
     max_age_s: f64,
-) -> Result<&'a T, String> {
+) -> Result<&'a T, Unusable> {
+    let fail = |fault| Unusable { input: name, fault };
     let Some(s) = input else {
-        return Err(format!("{name}: missing"));
+        return Err(fail(InputFault::Missing));
     };
     let age = now - s.stamp_s;
     if !age.is_finite() {
-        return Err(format!("{name}: stamp {} is not finite", s.stamp_s));
+        return Err(fail(InputFault::StampNotFinite { stamp_s: s.stamp_s }));
     }
     if age > max_age_s {
-        return Err(format!("{name}: stale ({age:.3} s old > {max_age_s:.3} s)"));
+        return Err(fail(InputFault::Stale {
+            age_s: age,
+            max_age_s,
+        }));
     }
     if age < -max_age_s {
-        return Err(format!(
-            "{name}: stamp {:.3} s is {:.3} s in the future",
-            s.stamp_s, -age
-        ));
+        return Err(fail(InputFault::Future {
+            stamp_s: s.stamp_s,
+            ahead_s: -age,
+        }));
     }
     match s.value.invalid_reason() {
-        Some(r) => Err(format!("{name}: {r}")),
+        Some(r) => Err(fail(InputFault::Invalid(r))),
         None => Ok(&s.value),
     }
 }
@@ -239,12 +350,12 @@ pub fn fresh<'a, T: Validate>(
 mod tests {
     use super::*;
 
-    fn risk(p: f64) -> MergeRisk {
-        let side = SideRisk {
+    fn risk(p: f64) -> MergeRiskView {
+        let side = SideRiskView {
             seen: true,
             posterior: p,
         };
-        MergeRisk {
+        MergeRiskView {
             lead: side,
             lag: side,
             threshold: 0.5,
@@ -254,20 +365,34 @@ mod tests {
     #[test]
     fn freshness_bounds_are_inclusive_and_named() {
         let r = Stamped::new(10.0, risk(0.1));
-        assert!(fresh("risk", Some(&r), 10.6, 0.6).is_ok());
-        assert!(fresh("risk", Some(&r), 9.4, 0.6).is_ok());
-        let e = fresh("risk", Some(&r), 10.61, 0.6).unwrap_err();
-        assert!(e.contains("risk: stale"), "{e}");
-        let e = fresh("risk", Some(&r), 9.3, 0.6).unwrap_err();
-        assert!(e.contains("future"), "{e}");
-        let e = fresh::<MergeRisk>("risk", None, 10.0, 0.6).unwrap_err();
-        assert_eq!(e, "risk: missing");
+        let risk_fault = |e: Unusable| {
+            assert_eq!(e.input, Input::Risk);
+            e.fault
+        };
+        assert!(fresh(Input::Risk, Some(&r), 10.6, 0.6).is_ok());
+        assert!(fresh(Input::Risk, Some(&r), 9.4, 0.6).is_ok());
+        let e = fresh(Input::Risk, Some(&r), 10.61, 0.6).unwrap_err();
+        assert!(e.to_string().starts_with("risk: stale (0.610 s old"), "{e}");
+        assert!(matches!(risk_fault(e), InputFault::Stale { max_age_s, .. } if max_age_s == 0.6));
+        let e = fresh(Input::Risk, Some(&r), 9.3, 0.6).unwrap_err();
+        assert!(e.to_string().contains("future"), "{e}");
+        assert!(matches!(risk_fault(e), InputFault::Future { stamp_s, .. } if stamp_s == 10.0));
+        let e = fresh::<MergeRiskView>(Input::Risk, None, 10.0, 0.6).unwrap_err();
+        assert_eq!(e.to_string(), "risk: missing");
+        assert_eq!(risk_fault(e), InputFault::Missing);
         let bad = Stamped::new(10.0, risk(f64::NAN));
-        let e = fresh("risk", Some(&bad), 10.0, 0.6).unwrap_err();
-        assert!(e.contains("risk.lead.posterior"), "{e}");
+        let e = fresh(Input::Risk, Some(&bad), 10.0, 0.6).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "risk: risk.lead.posterior = NaN is not in [0, 1]"
+        );
+        assert!(matches!(
+            risk_fault(e),
+            InputFault::Invalid(Invalid::NotProbability { field, .. }) if field == "risk.lead.posterior"
+        ));
         let mut t = risk(0.1);
         t.threshold = f64::NAN;
-        let e = fresh("risk", Some(&Stamped::new(10.0, t)), 10.0, 0.6).unwrap_err();
-        assert!(e.contains("risk.threshold"), "{e}");
+        let e = fresh(Input::Risk, Some(&Stamped::new(10.0, t)), 10.0, 0.6).unwrap_err();
+        assert!(e.to_string().contains("risk.threshold"), "{e}");
     }
 }

@@ -34,7 +34,8 @@ pub mod timing;
 
 pub use config::{ConfigError, PlannerConfig};
 pub use inputs::{
-    EgoState, Hazards, MergeRisk, Neighbour, PlannerInputs, SideRisk, Stamped, Surroundings,
+    EgoState, Hazards, Input, InputFault, Invalid, MergeRiskView, Neighbour, PlannerInputs,
+    SideRiskView, Stamped, SurroundingsView, Unusable,
 };
-pub use output::{EventKind, PlannerEvent, PlannerOutput, PlannerState};
+pub use output::{EventKind, FailSafe, FsmState, PlannerEvent, PlannerOutput};
 pub use planner::Planner;

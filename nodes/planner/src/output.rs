@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::config::{LaneChangeStrategy, MergeStrategy};
+use crate::inputs::Unusable;
 use crate::lane_change::{GapDecision, GapTtc, StageOutcome};
 
 /// Merge FSM states (Figure 4.3).
@@ -59,19 +60,19 @@ impl LaneChangeState {
 /// The FSM state of either scenario.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
-pub enum PlannerState {
+pub enum FsmState {
     /// Merge scenario.
     Merge(MergeState),
     /// Lane-change scenario.
     LaneChange(LaneChangeState),
 }
 
-impl PlannerState {
+impl FsmState {
     /// The `riskmerge_msgs/PlannerState` state constant (merge 1–3, lane change 10–13).
     pub fn number(self) -> u8 {
         match self {
-            PlannerState::Merge(s) => s.number(),
-            PlannerState::LaneChange(s) => s.number(),
+            FsmState::Merge(s) => s.number(),
+            FsmState::LaneChange(s) => s.number(),
         }
     }
 }
@@ -164,13 +165,38 @@ pub enum DecisionRecord {
     LaneChange(LaneChangeDecision),
 }
 
+/// Why a planner cycle (or the planner node between cycles) runs fail-safe: no maneuver
+/// starts. The `Display` text is the one on `/diagnostics` and in `PlannerState.reason`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, thiserror::Error)]
+#[serde(rename_all = "snake_case")]
+pub enum FailSafe {
+    /// The step's `now` is earlier than the previous one, or not finite: nothing changes.
+    #[error("time went backwards or is not finite (now = {now})")]
+    Time {
+        /// The offending `now` (s).
+        now: f64,
+    },
+    /// A required input is missing, stale, from the future or invalid.
+    #[error("{0}")]
+    Input(Unusable),
+    /// No `Surroundings` at all for longer than the freshness bound, by the node's clock
+    /// (no cycle runs to say so; [`crate::stage::PlannerStage::silence`]).
+    #[error("surroundings: none for {age_s:.3} s (> {max_age_s:.3} s): staying in lane")]
+    Silence {
+        /// Time since the last cycle's stamp (s).
+        age_s: f64,
+        /// The freshness bound (s).
+        max_age_s: f64,
+    },
+}
+
 /// The planner's output for one step.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlannerOutput {
     /// The step's time (s).
     pub stamp_s: f64,
     /// FSM state after the step.
-    pub state: PlannerState,
+    pub state: FsmState,
     /// Time since the FSM entered `state` (s).
     pub time_in_state_s: f64,
     /// Lane the lateral controller steers to.
@@ -185,7 +211,7 @@ pub struct PlannerOutput {
     /// Human-readable reason for the state and command.
     pub reason: String,
     /// Set when a stale, missing or invalid input blocked a decision (diagnostic hook).
-    pub fail_safe: Option<String>,
+    pub fail_safe: Option<FailSafe>,
     /// Transitions in this step.
     pub events: Vec<PlannerEvent>,
     /// The decisions evaluated in this step, in order (a lane-change cycle that triggers

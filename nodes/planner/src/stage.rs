@@ -2,7 +2,13 @@
 //! `now` → `PlannerState` + `ManeuverEvent`s (+ the lane-change `LaneChangeRisk`).
 //!
 //! The DDS node and the in-process experiment runner both call [`PlannerStage::step`] with
-//! the latest message of each stream, so both make the same decisions.
+//! the latest message of each stream, so both make the same decisions, on good and on bad
+//! input alike:
+//! - a `Surroundings` failing [`riskmerge_msgs::checks::check_surroundings`] is replaced by
+//!   [`riskmerge_msgs::checks::unknown`] (its header, nothing known): the cycle still runs,
+//!   fail-safe ("ego: missing"), and [`StageOutput::rejected`] says why;
+//! - in real time the node asks [`PlannerStage::silence`] between cycles whether the
+//!   surroundings have stopped coming (by the node's clock).
 //!
 //! Mapping from the messages to [`PlannerInputs`]:
 //! - ego: `lane_index` (a negative, unknown lane makes the ego input missing, so the FSM
@@ -16,11 +22,15 @@
 //!
 //! **\[choice\] Who publishes the lane-change risk.** The stage-1a/1b/2 optimisations live
 //! in this crate (the planner runs them every optimisation cycle); the risk crate cannot
-//! call them (this crate depends on it). So the `LaneChangeRisk` message of a cycle is
-//! built here from the planner's own decision record, and carries the same numbers the
-//! planner acted on.
+//! call them (this crate depends on it). So the `LaneChangeRisk` message of a cycle
+//! ([`StageOutput::lane_change_risk`], `/risk/lane_change`) is built here from the
+//! planner's own decision record, carries the same numbers the planner acted on, and is
+//! published by the planner node. The message reports the stage the lane change is in
+//! (gap selection 1a/1b, maneuvering 2) and the decision it implies; it is `None` in the
+//! merge scenario and in lane-change cycles that evaluated no stage.
 
 use riskmerge_msgs::builtin_interfaces::msg::Time;
+use riskmerge_msgs::checks::{Implausible, check_surroundings, unknown};
 use riskmerge_msgs::riskmerge_msgs::msg::{
     LaneChangeRisk, ManeuverEvent, MergeRisk as MergeRiskMsg, PerceivedVehicle,
     PlannerState as PlannerStateMsg, RiskOptimum, Surroundings as SurroundingsMsg,
@@ -30,10 +40,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::{ConfigError, CriticalGaps, PlannerConfig, Scenario};
 use crate::inputs::{
-    EgoState, Hazards, MergeRisk, Neighbour, PlannerInputs, SideRisk, Stamped, Surroundings,
+    EgoState, Hazards, MergeRiskView, Neighbour, PlannerInputs, SideRiskView, Stamped,
+    SurroundingsView,
 };
 use crate::lane_change::{GapChoice, GapDecision, GapTtc, StageOutcome};
-use crate::output::{DecisionRecord, LaneChangeDecision, PlannerOutput};
+use crate::output::{DecisionRecord, FailSafe, LaneChangeDecision, PlannerOutput};
 use crate::planner::Planner;
 use crate::risk::stage::stamp_to_sec;
 use crate::risk::ttc;
@@ -74,6 +85,9 @@ pub struct StageOutput {
     pub lane_change_risk: Option<LaneChangeRisk>,
     /// The planner's own output (decision records, fail-safe reason).
     pub output: PlannerOutput,
+    /// Set when the cycle's `Surroundings` failed the plausibility check (it ran on
+    /// "nothing known" instead).
+    pub rejected: Option<Implausible>,
 }
 
 /// The planner node's stage.
@@ -82,6 +96,13 @@ pub struct PlannerStage {
     planner: Planner,
     cfg: PlannerConfig,
     stage: StageConfig,
+    /// Stamp of the last cycle's `Surroundings` (ns).
+    last_input_ns: Option<i64>,
+}
+
+/// Nanoseconds of a ROS time (as the node runtime counts them).
+fn nanos(t: &Time) -> i64 {
+    i64::from(t.sec) * 1_000_000_000 + i64::from(t.nanosec)
 }
 
 fn header(stamp: &Time) -> Header {
@@ -111,6 +132,7 @@ impl PlannerStage {
             planner: Planner::new(cfg)?,
             cfg,
             stage,
+            last_input_ns: None,
         })
     }
 
@@ -147,7 +169,7 @@ impl PlannerStage {
         let around = s.map(|s| {
             Stamped::new(
                 stamp_to_sec(&s.header.stamp),
-                Surroundings {
+                SurroundingsView {
                     lead: neighbour(&s.lead, len),
                     lag: neighbour(&s.lag, len),
                     lag2: neighbour(&s.lag2, len),
@@ -162,13 +184,13 @@ impl PlannerStage {
             )
         });
         let risk = risk.map(|r| {
-            let side = |x: &riskmerge_msgs::riskmerge_msgs::msg::SideRisk| SideRisk {
+            let side = |x: &riskmerge_msgs::riskmerge_msgs::msg::SideRisk| SideRiskView {
                 seen: x.vehicle_seen,
                 posterior: x.posterior,
             };
             Stamped::new(
                 stamp_to_sec(&r.header.stamp),
-                MergeRisk {
+                MergeRiskView {
                     lead: side(&r.lead),
                     lag: side(&r.lag),
                     threshold: r.threshold,
@@ -178,13 +200,41 @@ impl PlannerStage {
         PlannerInputs { ego, around, risk }
     }
 
+    /// The freshness bound of the inputs (s): `freshness_cycles × input_period_s`.
+    pub fn max_input_age_s(&self) -> f64 {
+        self.cfg.max_input_age_s()
+    }
+
+    /// Between cycles, at the node's clock `now`: why the planner is blind when the last
+    /// cycle's `Surroundings` is older than the freshness bound (no cycle runs to say so
+    /// when perception is gone). `None` before the first cycle (the run has not started)
+    /// and while they come.
+    pub fn silence(&self, now: &Time) -> Option<FailSafe> {
+        let age_s = (nanos(now) - self.last_input_ns?) as f64 * 1e-9;
+        let max_age_s = self.cfg.max_input_age_s();
+        (age_s > max_age_s).then_some(FailSafe::Silence { age_s, max_age_s })
+    }
+
     /// One cycle at `now` with the latest message of each stream (`None`: none yet).
+    /// An implausible `Surroundings` is replaced by "nothing known" (see the module docs).
     pub fn step(
         &mut self,
         s: Option<&SurroundingsMsg>,
         risk: Option<&MergeRiskMsg>,
         now: &Time,
     ) -> StageOutput {
+        let rejected = s.and_then(|s| check_surroundings(s).err());
+        let replaced;
+        let s = match (s, &rejected) {
+            (Some(s), Some(_)) => {
+                replaced = unknown(s);
+                Some(&replaced)
+            }
+            (s, _) => s,
+        };
+        if let Some(s) = s {
+            self.last_input_ns = Some(nanos(&s.header.stamp));
+        }
         let inputs = self.inputs(s, risk);
         let out = self.planner.step(&inputs, stamp_to_sec(now));
         let mode = match self.cfg.scenario {
@@ -222,6 +272,7 @@ impl PlannerStage {
             events,
             lane_change_risk,
             output: out,
+            rejected,
         }
     }
 

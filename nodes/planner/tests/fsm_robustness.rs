@@ -7,8 +7,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use riskmerge_planner::config::{LaneChangeStrategy, MergeStrategy, PlannerConfig, Scenario};
 use riskmerge_planner::{
-    EgoState, EventKind, MergeRisk, Neighbour, Planner, PlannerInputs, SideRisk, Stamped,
-    Surroundings,
+    EgoState, EventKind, MergeRiskView, Neighbour, Planner, PlannerInputs, SideRiskView, Stamped,
+    SurroundingsView,
 };
 
 const STEPS: usize = 4000;
@@ -53,7 +53,7 @@ fn inputs(rng: &mut ChaCha8Rng, now: f64, lanes: (u32, u32)) -> PlannerInputs {
         length_m: 5.0,
         merge_end_distance_m: rng.random_bool(0.8).then(|| value(rng, -5.0, 200.0)),
     };
-    let around = Surroundings {
+    let around = SurroundingsView {
         lead: neighbour(rng),
         lag: neighbour(rng),
         lag2: neighbour(rng),
@@ -61,11 +61,11 @@ fn inputs(rng: &mut ChaCha8Rng, now: f64, lanes: (u32, u32)) -> PlannerInputs {
         stale_sensors: u32::from(rng.random_bool(0.1)),
         hazards: Default::default(),
     };
-    let side = |rng: &mut ChaCha8Rng| SideRisk {
+    let side = |rng: &mut ChaCha8Rng| SideRiskView {
         seen: rng.random_bool(0.8),
         posterior: value(rng, 0.0, 1.0),
     };
-    let risk = MergeRisk {
+    let risk = MergeRiskView {
         lead: side(rng),
         lag: side(rng),
         threshold: value(rng, 0.0, 1.0),
@@ -90,7 +90,7 @@ fn finite_ego(e: &EgoState) -> bool {
         .all(|v| v.is_finite())
 }
 
-fn finite_around(a: &Surroundings) -> bool {
+fn finite_around(a: &SurroundingsView) -> bool {
     [a.lead, a.lag, a.lag2, a.front].iter().flatten().all(|n| {
         [n.gap_m, n.speed_mps, n.accel_mps2]
             .iter()

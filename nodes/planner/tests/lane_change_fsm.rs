@@ -7,8 +7,8 @@ use riskmerge_planner::lane_change::{
 };
 use riskmerge_planner::output::{DecisionRecord, LaneChangeDecision, LaneChangeState};
 use riskmerge_planner::{
-    EgoState, EventKind, Neighbour, Planner, PlannerInputs, PlannerOutput, PlannerState, Stamped,
-    Surroundings,
+    EgoState, EventKind, FailSafe, FsmState, Input, InputFault, Neighbour, Planner, PlannerInputs,
+    PlannerOutput, Stamped, SurroundingsView, Unusable,
 };
 use riskmerge_risk_assessment::{LaneChangeT1, LaneChangeT2};
 
@@ -37,8 +37,8 @@ fn ego(lane: u32, offset: f64) -> EgoState {
 
 /// Slow front vehicle 30 m ahead (15 m/s), lead pulling away, lag 5 m/s faster at
 /// `lag_gap` (TTC = lag_gap / 5).
-fn around(lag_gap: f64) -> Surroundings {
-    Surroundings {
+fn around(lag_gap: f64) -> SurroundingsView {
+    SurroundingsView {
         lead: veh(30.0, 25.0),
         lag: veh(lag_gap, 25.0),
         lag2: None,
@@ -57,7 +57,7 @@ fn planner(strategy: LaneChangeStrategy) -> Planner {
     Planner::new(cfg).expect("valid config")
 }
 
-fn step(p: &mut Planner, now: f64, e: EgoState, a: Surroundings, age: f64) -> PlannerOutput {
+fn step(p: &mut Planner, now: f64, e: EgoState, a: SurroundingsView, age: f64) -> PlannerOutput {
     let inputs = PlannerInputs {
         ego: Some(Stamped::new(now, e)),
         around: Some(Stamped::new(now - age, a)),
@@ -72,12 +72,12 @@ fn kinds(o: &PlannerOutput) -> Vec<EventKind> {
 
 fn state(o: &PlannerOutput) -> LaneChangeState {
     match o.state {
-        PlannerState::LaneChange(s) => s,
+        FsmState::LaneChange(s) => s,
         s => panic!("not a lane-change state: {s:?}"),
     }
 }
 
-fn scene(a: Surroundings) -> Scene {
+fn scene(a: SurroundingsView) -> Scene {
     Scene {
         ego: Kinematics {
             speed_mps: 20.0,
@@ -187,7 +187,7 @@ fn no_acceptable_gap_keeps_idm() {
     let mut p = planner(LaneChangeStrategy::Risk);
     // Lead 1 m ahead and slower, lag overlapping and faster, vehicle 2 glued to vehicle 1:
     // both gaps infeasible.
-    let blocked = Surroundings {
+    let blocked = SurroundingsView {
         lead: veh(1.0, 10.0),
         lag: veh(-3.0, 20.0),
         lag2: veh(2.0, 20.0), // D_2,1 = 0: gap to the AV −3 + 5 + 0
@@ -218,10 +218,13 @@ fn stale_surroundings_block_the_cycle_and_clear_the_override() {
     let o = step(&mut p, 1.0, ego(1, 0.0), around(20.0), 0.7);
     assert_eq!(state(&o), GapSelection);
     assert_eq!(o.accel_override_mps2, None);
-    assert!(
-        o.fail_safe
-            .is_some_and(|r| r.contains("surroundings: stale"))
-    );
+    assert!(matches!(
+        o.fail_safe,
+        Some(FailSafe::Input(Unusable {
+            input: Input::Surroundings,
+            fault: InputFault::Stale { .. }
+        }))
+    ));
     assert!(o.events.is_empty() && o.decisions.is_empty());
     // Stale inputs in idle: no lane-change decision either.
     let mut q = planner(LaneChangeStrategy::Risk);
@@ -264,7 +267,7 @@ fn override_expires_with_the_plan_horizon() {
     // 4 m behind and 5 m/s faster. Stage 1a brakes at −4.6 until the lag gap reaches 2 m:
     // 4.6t² + 10t − 4 = 0, t* = 0.345 s < 1 s — the override must end at t*, before the
     // next cycle.
-    let a = Surroundings {
+    let a = SurroundingsView {
         lead: veh(30.0, 25.0),
         lag: veh(4.0, 15.0),
         lag2: None,

@@ -2,7 +2,7 @@
 //! in closed form, no feasible acceleration, t = 0, and missing lead / lag / vehicle 2.
 //! Expected values are derived by hand in the comments, not taken from the optimiser.
 
-use riskmerge_planner::Surroundings;
+use riskmerge_planner::SurroundingsView;
 use riskmerge_planner::inputs::Neighbour;
 use riskmerge_planner::lane_change::{
     GapChoice, GapRules, Kinematics, ProblemParams, Scene, StageOutcome, downstream_gap, gap_ttc,
@@ -21,7 +21,7 @@ fn veh(gap_m: f64, speed_mps: f64, accel_mps2: f64) -> Option<Neighbour> {
     })
 }
 
-fn scene(v: f64, around: Surroundings) -> Scene {
+fn scene(v: f64, around: SurroundingsView) -> Scene {
     Scene {
         ego: Kinematics {
             speed_mps: v,
@@ -57,9 +57,9 @@ fn stage1a_interior_optimum_against_the_lag_gap() {
     // then increasing. a* = −4.6, speed 20 − 4.6·1.865 > 0.
     let s = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lag: veh(10.0, 20.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let t1 = LaneChangeT1::default();
@@ -79,10 +79,10 @@ fn stage1a_without_lag_brakes_fully_for_the_whole_horizon() {
     // from above, and braking only opens those gaps: a* = −4.6, t* = 3.
     let s = scene(
         25.0,
-        Surroundings {
+        SurroundingsView {
             lead: veh(20.0, 26.0, 0.0),
             front: veh(15.0, 18.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let t1 = LaneChangeT1::default();
@@ -97,9 +97,9 @@ fn stage1a_no_feasible_acceleration() {
     // in [0, 3] even at a = 4.
     let s = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lag: veh(-10.0, 30.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let o = downstream_gap(&s, &ProblemParams::default(), &LaneChangeT1::default());
@@ -116,11 +116,11 @@ fn zero_horizon_is_the_current_risk_with_a_free_acceleration() {
     };
     let s = scene(
         22.0,
-        Surroundings {
+        SurroundingsView {
             lead: veh(30.0, 24.0, 0.5),
             lag: veh(12.0, 23.0, -0.2),
             front: veh(20.0, 15.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let t1 = LaneChangeT1::default();
@@ -134,9 +134,9 @@ fn zero_horizon_is_the_current_risk_with_a_free_acceleration() {
     // A gap already below D_min at t = 0 with a zero horizon: infeasible.
     let tight = scene(
         22.0,
-        Surroundings {
+        SurroundingsView {
             lag: veh(1.0, 23.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     assert_eq!(downstream_gap(&tight, &p, &t1), StageOutcome::Infeasible);
@@ -151,10 +151,10 @@ fn stage1b_geometry_and_vehicle_2() {
     // t* = √(32/4.6) = 2.6376, a* = −4.6.
     let s = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lag: veh(3.0, 20.0, 0.0),
             lag2: veh(18.0, 20.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let t1 = LaneChangeT1::default();
@@ -169,9 +169,9 @@ fn stage1b_geometry_and_vehicle_2() {
     // Without vehicle 2 only "behind vehicle 1" bounds a (from above): a* = −4.6, t* = 3.
     let s2 = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lag: veh(3.0, 20.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let (a, t, _, _) = optimal(upstream_gap(&s2, &p, &t1).expect("vehicle 1 exists"));
@@ -179,9 +179,9 @@ fn stage1b_geometry_and_vehicle_2() {
     // Without vehicle 1 there is no upstream gap.
     let s3 = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lag2: veh(18.0, 20.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     assert_eq!(upstream_gap(&s3, &p, &t1), None);
@@ -190,10 +190,10 @@ fn stage1b_geometry_and_vehicle_2() {
     // a ≥ −12/t² while a ≤ −30/t²: infeasible.
     let s4 = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lag: veh(3.0, 20.0, 0.0),
             lag2: veh(8.0, 20.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     assert_eq!(upstream_gap(&s4, &p, &t1), Some(StageOutcome::Infeasible));
@@ -207,10 +207,10 @@ fn stage2_closed_forms() {
     // by the lead gap 10 − ½a·t² ≥ 2 (½a·t² ≤ 8) and a ≤ 4: at t = 1.5, ½·4·2.25 = 4.5.
     let s = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lead: veh(10.0, 20.0, 0.0),
             lag: veh(10.0, 20.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let (a, t, z, _) = optimal(maneuver(&s, &p, &t2));
@@ -220,10 +220,10 @@ fn stage2_closed_forms() {
     // the smallest t: t* = √1.5, a* = 4, lag gap 13.
     let s = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lead: veh(5.0, 20.0, 0.0),
             lag: veh(10.0, 20.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let (a, t, z, _) = optimal(maneuver(&s, &p, &t2));
@@ -236,10 +236,10 @@ fn stage2_closed_forms() {
     // the best horizon is t = 0 and the acceleration is free.
     let s = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lead: veh(30.0, 25.0, 0.0),
             lag: veh(20.0, 28.0, 0.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let (a, t, z, free) = optimal(maneuver(&s, &p, &t2));
@@ -255,16 +255,16 @@ fn stage2_without_lag_or_lead() {
     // depend on a. Lead accelerating (a3 = 1): best at t = 1.5, a free (the AV's own 0.3).
     let s = scene(
         20.0,
-        Surroundings {
+        SurroundingsView {
             lead: veh(30.0, 22.0, 1.0),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         },
     );
     let (a, t, z, free) = optimal(maneuver(&s, &p, &t2));
     assert!(free && close(a, 0.3, 1e-12) && close(t, 1.5, 1e-12));
     assert!(close(z, t2.linear(23.5, 0.0, 100.0), 1e-12));
     // No lead either: v3 = free-flow speed, constant; ties in t go to t = 0.
-    let s = scene(20.0, Surroundings::default());
+    let s = scene(20.0, SurroundingsView::default());
     let (_, t, z, free) = optimal(maneuver(&s, &p, &t2));
     assert!(free && t == 0.0);
     assert!(close(z, t2.linear(VFF, 0.0, 100.0), 1e-12));
@@ -279,11 +279,11 @@ fn ttc_trigger_rules() {
     let t1 = LaneChangeT1::default();
     let p = ProblemParams::default();
     // Lead pulling away (TTC ∞), lag closing at 5 m/s from 20 m: TTC 4 s > 3 s.
-    let base = Surroundings {
+    let base = SurroundingsView {
         lead: veh(30.0, 25.0, 0.0),
         lag: veh(20.0, 25.0, 0.0),
         front: veh(25.0, 15.0, 0.0),
-        ..Surroundings::default()
+        ..SurroundingsView::default()
     };
     let mut s = scene(20.0, base);
     s.ego.accel_mps2 = 0.0;
@@ -307,7 +307,7 @@ fn ttc_trigger_rules() {
     s.around.lag = veh(15.0, 25.0, 0.0);
     assert!(!ttc_baseline(&s, 3.0).1);
     // No lag and no lead: both TTC ∞, the baseline changes.
-    let empty = scene(20.0, Surroundings::default());
+    let empty = scene(20.0, SurroundingsView::default());
     assert!(ttc_baseline(&empty, 3.0).1);
 }
 
@@ -322,7 +322,7 @@ fn upstream_gap_is_chosen_when_downstream_is_too_risky_and_waits_for_position() 
     };
     let s = scene(
         15.0,
-        Surroundings {
+        SurroundingsView {
             lead: veh(1.0, 10.0, 0.0),
             lag: veh(-3.0, 20.0, 0.0),
             lag2: veh(32.0, 20.0, 0.0), // 30 m behind vehicle 1: 30 + 5 − 3

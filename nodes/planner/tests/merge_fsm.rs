@@ -4,8 +4,8 @@
 use riskmerge_planner::config::{CriticalGaps, GapPair, MergeStrategy, PlannerConfig};
 use riskmerge_planner::output::{DecisionRecord, MergeState};
 use riskmerge_planner::{
-    EgoState, EventKind, MergeRisk, Neighbour, Planner, PlannerInputs, PlannerOutput, PlannerState,
-    SideRisk, Stamped, Surroundings,
+    EgoState, EventKind, FailSafe, FsmState, Input, InputFault, MergeRiskView, Neighbour, Planner,
+    PlannerInputs, PlannerOutput, SideRiskView, Stamped, SurroundingsView, Unusable,
 };
 
 use EventKind::{LaneCrossed, ManeuverEnd, ManeuverStart, PrepareStart};
@@ -23,13 +23,13 @@ fn ego(lane: u32, end: Option<f64>, offset: f64) -> EgoState {
     }
 }
 
-fn risk(lead: f64, lag: f64) -> MergeRisk {
-    MergeRisk {
-        lead: SideRisk {
+fn risk(lead: f64, lag: f64) -> MergeRiskView {
+    MergeRiskView {
+        lead: SideRiskView {
             seen: true,
             posterior: lead,
         },
-        lag: SideRisk {
+        lag: SideRiskView {
             seen: true,
             posterior: lag,
         },
@@ -37,17 +37,17 @@ fn risk(lead: f64, lag: f64) -> MergeRisk {
     }
 }
 
-fn gaps(lead: f64, lag: f64) -> Surroundings {
+fn gaps(lead: f64, lag: f64) -> SurroundingsView {
     let n = |gap_m| Neighbour {
         gap_m,
         speed_mps: 20.0,
         accel_mps2: 0.0,
         length_m: 5.0,
     };
-    Surroundings {
+    SurroundingsView {
         lead: Some(n(lead)),
         lag: Some(n(lag)),
-        ..Surroundings::default()
+        ..SurroundingsView::default()
     }
 }
 
@@ -64,8 +64,8 @@ fn planner(strategy: MergeStrategy) -> Planner {
 struct Row {
     now: f64,
     ego: Option<EgoState>,
-    risk: Option<(f64, MergeRisk)>,
-    around: Option<(f64, Surroundings)>,
+    risk: Option<(f64, MergeRiskView)>,
+    around: Option<(f64, SurroundingsView)>,
     state: MergeState,
     events: &'static [EventKind],
     fail_safe: Option<&'static str>,
@@ -81,12 +81,15 @@ fn run(p: &mut Planner, rows: &[Row]) -> Vec<PlannerOutput> {
                 around: r.around.map(|(age, v)| Stamped::new(r.now - age, v)),
             };
             let out = p.step(&inputs, r.now);
-            assert_eq!(out.state, PlannerState::Merge(r.state), "row {i}: {out:?}");
+            assert_eq!(out.state, FsmState::Merge(r.state), "row {i}: {out:?}");
             let kinds: Vec<EventKind> = out.events.iter().map(|e| e.kind).collect();
             assert_eq!(kinds, r.events, "row {i}: {out:?}");
             match (r.fail_safe, &out.fail_safe) {
                 (None, None) => {}
-                (Some(want), Some(got)) => assert!(got.contains(want), "row {i}: {got}"),
+                // The text is what `/diagnostics` shows: it must stay as it is.
+                (Some(want), Some(got)) => {
+                    assert!(got.to_string().contains(want), "row {i}: {got}")
+                }
                 (w, g) => panic!("row {i}: fail_safe want {w:?} got {g:?} ({})", out.reason),
             }
             out
@@ -94,13 +97,13 @@ fn run(p: &mut Planner, rows: &[Row]) -> Vec<PlannerOutput> {
         .collect()
 }
 
-fn row(now: f64, ego: EgoState, risk: Option<(f64, MergeRisk)>, state: MergeState) -> Row {
+fn row(now: f64, ego: EgoState, risk: Option<(f64, MergeRiskView)>, state: MergeState) -> Row {
     Row {
         now,
         ego: Some(ego),
         risk,
         // The risk rule needs fresh surroundings too (no stale sensor stream behind them).
-        around: Some((0.0, Surroundings::default())),
+        around: Some((0.0, SurroundingsView::default())),
         state,
         events: &[],
         fail_safe: None,
@@ -153,7 +156,7 @@ fn risk_strategy_full_merge() {
     assert_eq!(
         numbers,
         [1, 2, 2, 3, 3, 3, 3, 3, 1, 1],
-        "PlannerState.msg constants"
+        "FsmState.msg constants"
     );
     assert_eq!(outs[3].time_in_state_s, 0.0);
     assert!((outs[5].time_in_state_s - 0.6).abs() < 1e-12);
@@ -205,10 +208,10 @@ fn fail_safe_never_starts_on_stale_missing_or_invalid_input() {
             // Perception says a sensor stream behind the surroundings is stale.
             around: Some((
                 0.0,
-                Surroundings {
+                SurroundingsView {
                     stale_sensors: 1,
                     hazards: Default::default(),
-                    ..Surroundings::default()
+                    ..SurroundingsView::default()
                 },
             )),
             fail_safe: Some("surroundings: perception reports 1 stale sensor stream"),
@@ -216,7 +219,7 @@ fn fail_safe_never_starts_on_stale_missing_or_invalid_input() {
         },
         Row {
             fail_safe: Some("surroundings: stale"), // risk fresh, surroundings 0.31 s old
-            around: Some((0.31, Surroundings::default())),
+            around: Some((0.31, SurroundingsView::default())),
             ..row(1.2, e, Some((0.0, safe)), Prepare)
         },
         Row {
@@ -245,18 +248,24 @@ fn stale_ego_does_not_enter_the_zone_and_time_must_not_go_back() {
         ..PlannerInputs::default()
     };
     let out = p.step(&stale_ego, 1.0);
-    assert_eq!(out.state, PlannerState::Merge(LaneKeeping));
-    assert!(out.fail_safe.is_some_and(|r| r.contains("ego: stale")));
+    assert_eq!(out.state, FsmState::Merge(LaneKeeping));
+    assert!(matches!(
+        out.fail_safe,
+        Some(FailSafe::Input(Unusable {
+            input: Input::Ego,
+            fault: InputFault::Stale { .. }
+        }))
+    ));
     let fresh = |t: f64| PlannerInputs {
         ego: Some(Stamped::new(t, ego(0, Some(100.0), 0.0))),
         risk: Some(Stamped::new(t, risk(0.1, 0.1))),
-        around: Some(Stamped::new(t, Surroundings::default())),
+        around: Some(Stamped::new(t, SurroundingsView::default())),
     };
-    assert_eq!(p.step(&fresh(1.2), 1.2).state, PlannerState::Merge(Perform));
+    assert_eq!(p.step(&fresh(1.2), 1.2).state, FsmState::Merge(Perform));
     // A step in the past changes nothing and says why.
     let back = p.step(&fresh(0.5), 0.5);
-    assert_eq!(back.state, PlannerState::Merge(Perform));
-    assert!(back.fail_safe.is_some_and(|r| r.contains("backwards")));
+    assert_eq!(back.state, FsmState::Merge(Perform));
+    assert_eq!(back.fail_safe, Some(FailSafe::Time { now: 0.5 }));
     assert!(back.events.is_empty());
 }
 
@@ -351,14 +360,14 @@ fn feasibility_gate_holds_safe_merges_that_cannot_be_driven() {
     let mut p = Planner::new(cfg).expect("valid config");
     let safe = Some((0.0, risk(0.1, 0.1)));
     // AV 20 m/s behind a lead at 8 m/s: closing 12 m/s needs 144 / (2·4.6) + 2 = 17.65 m.
-    let closing = |gap_m| Surroundings {
+    let closing = |gap_m| SurroundingsView {
         lead: Some(Neighbour {
             gap_m,
             speed_mps: 8.0,
             accel_mps2: 0.0,
             length_m: 5.0,
         }),
-        ..Surroundings::default()
+        ..SurroundingsView::default()
     };
     let need = 144.0 / (2.0 * f.max_decel_mps2) + f.min_gap_m;
     let e = ego(0, Some(100.0), 0.0);
@@ -374,7 +383,7 @@ fn feasibility_gate_holds_safe_merges_that_cannot_be_driven() {
             ..row(0.2, e, safe, Prepare)
         },
         Row {
-            around: Some((0.0, Surroundings::default())),
+            around: Some((0.0, SurroundingsView::default())),
             ..row(
                 0.4,
                 ego(0, Some(f.min_lane_left_m - 0.1), 0.0),

@@ -27,7 +27,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use riskmerge_planner::Surroundings;
+use riskmerge_planner::SurroundingsView;
 use riskmerge_planner::inputs::Neighbour;
 use riskmerge_planner::lane_change::{
     Kinematics, ProblemParams, Scene, StageOutcome, downstream_gap, maneuver, upstream_gap,
@@ -186,7 +186,7 @@ fn scene(rng: &mut ChaCha8Rng, stage: Stage) -> Scene {
         }
         v2
     });
-    let around = Surroundings {
+    let around = SurroundingsView {
         lead: neighbour(rng, v),
         lag,
         lag2,

@@ -15,6 +15,10 @@ pub enum RiskError {
     /// Distribution parameters statrs rejects (normally caught by config validation).
     #[error("invalid distribution {0}")]
     Distribution(String),
+    /// The `Surroundings` failed the plausibility check
+    /// ([`riskmerge_msgs::checks::check_surroundings`]).
+    #[error("{0}")]
+    Implausible(#[from] riskmerge_msgs::checks::Implausible),
 }
 
 /// Check an input for finiteness, naming it in the error.

@@ -44,7 +44,7 @@ pub use lane_change::{LaneChangeT1, LaneChangeT2};
 pub use likelihood::Likelihoods;
 pub use logistic::{Probability, log_odds, logistic};
 pub use metrics::{Gipps, SurrogateSafety, gipps_safe_gap};
-pub use model::{RiskModel, Side, SideRisk};
+pub use model::{RiskModel, Side, SideAssessment};
 pub use posterior::{Posterior, PosteriorRule, posterior};
 pub use prior::{MergeLagInputs, MergeLagModel, MergeLeadInputs, MergeLeadModel};
 pub use ttc::{TtcCase, conflict, event_risk, risk_status, ttc, ttc_case};

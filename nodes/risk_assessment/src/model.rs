@@ -19,7 +19,7 @@ pub enum Side {
 
 /// Everything computed for one side (what the risk message carries).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SideRisk {
+pub struct SideAssessment {
     /// Whether a vehicle was seen on this side; if not, every number below is 0 and the
     /// rule is [`PosteriorRule::NoVehicle`].
     pub vehicle_seen: bool,
@@ -63,8 +63,8 @@ impl RiskModel {
         }
     }
 
-    fn no_vehicle(&self) -> SideRisk {
-        SideRisk {
+    fn no_vehicle(&self) -> SideAssessment {
+        SideAssessment {
             vehicle_seen: false,
             prior: Probability {
                 p: 0.0,
@@ -82,11 +82,11 @@ impl RiskModel {
         }
     }
 
-    fn side(&self, side: Side, prior: Probability, gap: f64) -> Result<SideRisk, RiskError> {
+    fn side(&self, side: Side, prior: Probability, gap: f64) -> Result<SideAssessment, RiskError> {
         let likelihoods = self.likelihoods(side, gap);
         let posterior = posterior(prior, likelihoods, gap)?;
         let safe = posterior.value < self.config.merge.threshold;
-        Ok(SideRisk {
+        Ok(SideAssessment {
             vehicle_seen: true,
             prior,
             likelihoods,
@@ -97,7 +97,7 @@ impl RiskModel {
 
     /// The lead side; `None` when no lead vehicle is seen (posterior 0). Any non-finite
     /// input is an error naming it.
-    pub fn lead(&self, x: Option<&MergeLeadInputs>) -> Result<SideRisk, RiskError> {
+    pub fn lead(&self, x: Option<&MergeLeadInputs>) -> Result<SideAssessment, RiskError> {
         let Some(x) = x else {
             return Ok(self.no_vehicle());
         };
@@ -110,7 +110,7 @@ impl RiskModel {
     }
 
     /// The lag side; `None` when no lag vehicle is seen (posterior 0).
-    pub fn lag(&self, x: Option<&MergeLagInputs>) -> Result<SideRisk, RiskError> {
+    pub fn lag(&self, x: Option<&MergeLagInputs>) -> Result<SideAssessment, RiskError> {
         let Some(x) = x else {
             return Ok(self.no_vehicle());
         };
@@ -124,7 +124,7 @@ impl RiskModel {
     }
 
     /// The risk-based merge decision (4.1.2): both posteriors below the threshold.
-    pub fn may_merge(&self, lead: &SideRisk, lag: &SideRisk) -> bool {
+    pub fn may_merge(&self, lead: &SideAssessment, lag: &SideAssessment) -> bool {
         lead.safe && lag.safe
     }
 }

@@ -1,7 +1,10 @@
 //! The risk node's per-cycle logic on wire messages: `Surroundings` → `MergeRisk`.
 //!
 //! The DDS node and the in-process experiment runner both call [`RiskStage::step`], so a
-//! replay over DDS and a lockstep run in one process compute the same posteriors.
+//! replay over DDS and a lockstep run in one process compute the same posteriors, and
+//! reject the same inputs: a `Surroundings` failing
+//! [`riskmerge_msgs::checks::check_surroundings`] gives no `MergeRisk` for that cycle
+//! ([`RiskError::Implausible`]; the planner then sees no risk for it).
 //!
 //! Mapping (METHOD.md §1–4):
 //! - lead side: `Acce_Merge` = `ego_accel_mps2`, `Remaining_Distance` =
@@ -20,6 +23,7 @@
 //! stage's steps from 0.
 
 use riskmerge_msgs::builtin_interfaces::msg::Time;
+use riskmerge_msgs::checks::check_surroundings;
 use riskmerge_msgs::riskmerge_msgs::msg::{
     MergeRisk, PerceivedVehicle, SideRisk as SideRiskMsg, Surroundings,
 };
@@ -27,7 +31,7 @@ use riskmerge_msgs::std_msgs::msg::Header;
 
 use crate::config::RiskConfig;
 use crate::error::{RiskError, finite};
-use crate::model::{RiskModel, SideRisk};
+use crate::model::{RiskModel, SideAssessment};
 use crate::posterior::PosteriorRule;
 use crate::prior::{MergeLagInputs, MergeLeadInputs};
 use crate::ttc::ttc_case;
@@ -76,9 +80,12 @@ impl RiskStage {
         &self.model
     }
 
-    /// One cycle: the merge risk of both sides. A non-finite input is an error naming it
-    /// (the cycle counter still advances, so a gap in `cycle` shows a skipped message).
+    /// One cycle: the merge risk of both sides. An implausible `Surroundings` is
+    /// [`RiskError::Implausible`] (the cycle counter does not advance: nothing was
+    /// evaluated); a non-finite model input is an error naming it (the cycle counter still
+    /// advances, so a gap in `cycle` shows a skipped message).
     pub fn step(&mut self, s: &Surroundings) -> Result<MergeRisk, RiskError> {
+        check_surroundings(s)?;
         let cycle = self.cycle;
         self.cycle = self.cycle.wrapping_add(1);
         let cfg = self.model.config();
@@ -122,7 +129,7 @@ impl RiskStage {
             .lag
             .present
             .then(|| ttc_case(s.lag.gap_m, s.lag.speed_mps - v, s.lag.accel_mps2 - a, eps).0);
-        let side = |which: u8, p: &PerceivedVehicle, r: &SideRisk, ttc: Option<f64>| {
+        let side = |which: u8, p: &PerceivedVehicle, r: &SideAssessment, ttc: Option<f64>| {
             side_msg(which, p, r, ttc, v, a, remaining, tau)
         };
         let lead_msg = side(SideRiskMsg::SIDE_LEAD, &s.lead, &lead, lead_ttc);
@@ -156,7 +163,7 @@ fn rule_code(rule: PosteriorRule) -> u8 {
 fn side_msg(
     which: u8,
     p: &PerceivedVehicle,
-    r: &SideRisk,
+    r: &SideAssessment,
     ttc: Option<f64>,
     av_speed: f64,
     av_accel: f64,
@@ -228,7 +235,7 @@ mod tests {
     }
 
     #[test]
-    fn non_finite_ego_state_is_an_error_even_with_no_vehicle_seen() {
+    fn implausible_ego_state_is_an_error_even_with_no_vehicle_seen() {
         let empty = Surroundings {
             lead: PerceivedVehicle::default(),
             lag: PerceivedVehicle::default(),
@@ -238,21 +245,21 @@ mod tests {
         assert!(st.step(&empty).is_ok());
         for (name, bad) in [
             (
-                "Speed_Merge",
+                "ego_speed_mps",
                 Surroundings {
                     ego_speed_mps: f64::NAN,
                     ..empty.clone()
                 },
             ),
             (
-                "Acce_Merge",
+                "ego_accel_mps2",
                 Surroundings {
                     ego_accel_mps2: f64::INFINITY,
                     ..empty.clone()
                 },
             ),
             (
-                "Remaining_Distance",
+                "remaining_distance_m",
                 Surroundings {
                     remaining_distance_m: f64::NEG_INFINITY,
                     ..empty.clone()
@@ -260,10 +267,12 @@ mod tests {
             ),
         ] {
             match st.step(&bad) {
-                Err(RiskError::NonFinite { input, .. }) => assert_eq!(input, name),
+                Err(RiskError::Implausible(e)) => assert_eq!(e.field(), name),
                 other => panic!("{name}: {other:?}"),
             }
         }
+        // Rejected before anything is evaluated: the cycle counter did not advance.
+        assert_eq!(st.step(&empty).map(|m| m.cycle), Ok(1));
         // An invalid remaining distance is not read.
         let unread = Surroundings {
             remaining_distance_valid: false,
@@ -318,7 +327,11 @@ mod tests {
         assert_eq!(m.lag.posterior_rule, SideRiskMsg::POSTERIOR_NO_VEHICLE);
         assert_eq!(m.lag.side, SideRiskMsg::SIDE_LAG);
         s.lead.gap_m = f64::NAN;
-        let e = st.step(&s).unwrap_err().to_string();
-        assert!(e.contains("gap_lead"), "{e}");
+        let e = st.step(&s).unwrap_err();
+        assert!(
+            matches!(&e, RiskError::Implausible(i) if i.field() == "lead.gap_m"),
+            "{e}"
+        );
+        assert_eq!(e.to_string(), "lead.gap_m = NaN is outside [-5, 10000]");
     }
 }

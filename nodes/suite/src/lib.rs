@@ -23,18 +23,15 @@
 //! Modules: [`topics`] (names and QoS), [`suite_params`] (parameter loading and the shared
 //! `suite.*` parameters), [`gaps`] (the gap strategies' critical gaps, calibrated as
 //! `riskmerge experiment` does), [`planning`] (the run's planner configuration),
-//! [`lane_change_risk`] (the risk node's `/risk/lane_change`), [`wait`] (blocking waits on
+//! [`wait`] (blocking waits on
 //! several subscriptions with a timeout), [`lockstep`] (stamp bookkeeping), [`monitor`]
 //! (the run's metrics in `sim_bridge`, as the experiment runner computes them),
-//! [`boundary`] (plausibility of a `Surroundings` at the reading nodes' boundary),
 //! [`watchdog`] (node liveness from `/diagnostics`, in `sim_bridge`), [`faults`] (the
 //! `fault_injector` relay's fault schedule).
 #![warn(missing_docs)]
 
-pub mod boundary;
 pub mod faults;
 pub mod gaps;
-pub mod lane_change_risk;
 pub mod lockstep;
 pub mod monitor;
 pub mod planning;

@@ -57,10 +57,6 @@ pub struct SuiteParams {
     pub resend_s: f64,
     /// Real-time step rate (Hz).
     pub rate_hz: f64,
-    /// Controller fail-safe: a planner state older than this (s, node clock) is stale.
-    pub planner_timeout_s: f64,
-    /// Controller fail-safe deceleration (m/s², positive).
-    pub safe_decel_mps2: f64,
     /// sim_bridge: a node heard on `/diagnostics` and then silent this long (s, wall clock)
     /// is reported dead (check `nodes`, ERROR); nodes publish at least once a second.
     pub node_silence_s: f64,
@@ -81,8 +77,6 @@ impl Default for SuiteParams {
             start_timeout_s: 30.0,
             resend_s: 0.5,
             rate_hz: 50.0,
-            planner_timeout_s: 0.1,
-            safe_decel_mps2: 1.7,
             node_silence_s: 3.0,
         }
     }
@@ -97,12 +91,6 @@ impl NodeConfig for SuiteParams {
         c.range("start_timeout_s", self.start_timeout_s, pos);
         c.range("resend_s", self.resend_s, pos);
         c.range("rate_hz", self.rate_hz, Range::closed(1.0, 1000.0));
-        c.range("planner_timeout_s", self.planner_timeout_s, pos);
-        c.range(
-            "safe_decel_mps2",
-            self.safe_decel_mps2,
-            Range::closed(0.1, 9.0),
-        );
         c.range("node_silence_s", self.node_silence_s, pos);
     }
 }

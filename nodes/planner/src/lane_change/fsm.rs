@@ -29,10 +29,10 @@
 use crate::risk::{LaneChangeT1, LaneChangeT2};
 
 use crate::config::{ConfigError, LaneChangeStrategy, PlannerConfig};
-use crate::inputs::{EgoState, PlannerInputs, Surroundings, fresh};
+use crate::inputs::{EgoState, Input, PlannerInputs, SurroundingsView, Unusable, fresh};
 use crate::output::{
-    DecisionRecord, EventKind, LaneChangeDecision, LaneChangeState, PlannerEvent, PlannerOutput,
-    PlannerState,
+    DecisionRecord, EventKind, FailSafe, FsmState, LaneChangeDecision, LaneChangeState,
+    PlannerEvent, PlannerOutput,
 };
 use crate::timing::{Cycle, SettleTracker};
 
@@ -97,7 +97,7 @@ impl LaneChangeFsm {
         self.state
     }
 
-    fn triggered(&self, e: &EgoState, a: &Surroundings) -> bool {
+    fn triggered(&self, e: &EgoState, a: &SurroundingsView) -> bool {
         let t = &self.cfg.lane_change.trigger;
         e.lane == self.cfg.lane_change.origin_lane
             && a.front.is_some_and(|f| {
@@ -105,10 +105,10 @@ impl LaneChangeFsm {
             })
     }
 
-    fn inputs(&self, inputs: &PlannerInputs, now: f64) -> Result<(EgoState, Scene), String> {
+    fn inputs(&self, inputs: &PlannerInputs, now: f64) -> Result<(EgoState, Scene), Unusable> {
         let age = self.cfg.max_input_age_s();
-        let e = *fresh("ego", inputs.ego.as_ref(), now, age)?;
-        let around = *fresh("surroundings", inputs.around.as_ref(), now, age)?;
+        let e = *fresh(Input::Ego, inputs.ego.as_ref(), now, age)?;
+        let around = *fresh(Input::Surroundings, inputs.around.as_ref(), now, age)?;
         let ego = Kinematics {
             speed_mps: e.speed_mps,
             accel_mps2: e.accel_mps2,
@@ -137,16 +137,14 @@ impl LaneChangeFsm {
     pub fn step(&mut self, inputs: &PlannerInputs, now: f64) -> PlannerOutput {
         let mut out = Step::default();
         if self.last_now.is_some_and(|t| now < t) || !now.is_finite() {
-            out.fail_safe = Some(format!(
-                "time went backwards or is not finite (now = {now})"
-            ));
+            out.fail_safe = Some(FailSafe::Time { now });
             return self.output(now, out);
         }
         self.last_now = Some(now);
         self.state_since.get_or_insert(now);
         let fresh_inputs = self.inputs(inputs, now);
         if let Err(r) = &fresh_inputs {
-            out.fail_safe = Some(r.clone());
+            out.fail_safe = Some(FailSafe::Input(r.clone()));
         }
         let ego = fresh_inputs.as_ref().ok().map(|(e, _)| *e);
         let lc = self.cfg.lane_change;
@@ -294,7 +292,7 @@ impl LaneChangeFsm {
         PlannerOutput {
             stamp_s: now,
             time_in_state_s: (now - self.state_since.unwrap_or(now)).max(0.0),
-            state: PlannerState::LaneChange(self.state),
+            state: FsmState::LaneChange(self.state),
             target_lane: lane,
             follow_lane: lane,
             stop_at_merge_end: false,
@@ -312,7 +310,7 @@ impl LaneChangeFsm {
 struct Step {
     events: Vec<PlannerEvent>,
     decisions: Vec<DecisionRecord>,
-    fail_safe: Option<String>,
+    fail_safe: Option<FailSafe>,
 }
 
 impl Step {

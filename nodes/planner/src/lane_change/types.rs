@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::bilinear::Outcome;
-use crate::inputs::Surroundings;
+use crate::inputs::SurroundingsView;
 use crate::risk::logistic;
 
 /// The AV's longitudinal state for the optimisation.
@@ -24,7 +24,7 @@ pub struct Scene {
     /// The AV.
     pub ego: Kinematics,
     /// Vehicles 1 (lag), 2 (lag2), 3 (lead), 4 (front).
-    pub around: Surroundings,
+    pub around: SurroundingsView,
 }
 
 /// Limits and substitutes of the three problems (shipped values: METHOD.md §8's).

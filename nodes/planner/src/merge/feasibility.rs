@@ -37,7 +37,7 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::config::FeasibilityConfig;
-use crate::inputs::{EgoState, Neighbour, Surroundings};
+use crate::inputs::{EgoState, Neighbour, SurroundingsView};
 
 /// Why a merge is not feasible now.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -129,7 +129,7 @@ impl fmt::Display for Infeasible {
 /// Why a merge is not feasible now, or `None` when it is.
 pub fn infeasibility(
     ego: &EgoState,
-    around: &Surroundings,
+    around: &SurroundingsView,
     cfg: &FeasibilityConfig,
 ) -> Option<Infeasible> {
     // Free lane ahead for the turn: to the lane end, and to where the vehicle ahead in the
@@ -251,11 +251,11 @@ mod tests {
         }
     }
 
-    fn around(lead: Option<Neighbour>, lag: Option<Neighbour>) -> Surroundings {
-        Surroundings {
+    fn around(lead: Option<Neighbour>, lag: Option<Neighbour>) -> SurroundingsView {
+        SurroundingsView {
             lead,
             lag,
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         }
     }
 
@@ -309,13 +309,13 @@ mod tests {
     #[test]
     fn far_lane_vehicles_are_checked_like_lead_and_lag() {
         let e = ego(20.0, 0.0, Some(60.0));
-        let far = |far_lead, far_lag| Surroundings {
+        let far = |far_lead, far_lag| SurroundingsView {
             hazards: Hazards {
                 far_lead,
                 far_lag,
                 lag_view_m: None,
             },
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         };
         // Beyond the target lane, 8 m/s slower ahead: needs 10 m, as a lead would.
         assert!(infeasibility(&e, &far(Some(n(10.0, 12.0, 0.0)), None), &CFG).is_none());
@@ -337,14 +337,14 @@ mod tests {
         // AV stopped; lane seen 30 m upstream; the lead drives at 12 m/s: a hidden vehicle at
         // 12 m/s needs 144 / 8 + 2 = 20 m.
         let e = ego(0.0, 0.0, Some(60.0));
-        let view = |lag_view_m, lead, lag| Surroundings {
+        let view = |lag_view_m, lead, lag| SurroundingsView {
             lead,
             lag,
             hazards: Hazards {
                 lag_view_m: Some(lag_view_m),
                 ..Hazards::default()
             },
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         };
         let lead = Some(n(20.0, 12.0, 0.0));
         assert!(infeasibility(&e, &view(20.0, lead, None), &CFG).is_none());
@@ -375,9 +375,9 @@ mod tests {
         );
         // a car stopped 5 m ahead in the merge lane leaves 5 m; 9 m ahead at 3.9 m/s leaves
         // 9 + 3.9² / 8 = 10.90 m, at 4.5 m/s 11.53 m.
-        let front = |gap_m, speed_mps| Surroundings {
+        let front = |gap_m, speed_mps| SurroundingsView {
             front: Some(n(gap_m, speed_mps, 0.0)),
-            ..Surroundings::default()
+            ..SurroundingsView::default()
         };
         let r = infeasibility(&ego(0.0, 0.0, Some(60.0)), &front(5.0, 0.0), &CFG).unwrap();
         assert_eq!(

@@ -20,9 +20,10 @@
 //! is still reported. A step whose `now` is earlier than the previous one changes nothing.
 
 use crate::config::{ConfigError, CriticalGaps, MergeStrategy, PlannerConfig};
-use crate::inputs::{EgoState, PlannerInputs, fresh};
+use crate::inputs::{EgoState, Input, PlannerInputs, Unusable, fresh};
 use crate::output::{
-    DecisionRecord, EventKind, MergeDecision, MergeState, PlannerEvent, PlannerOutput, PlannerState,
+    DecisionRecord, EventKind, FailSafe, FsmState, MergeDecision, MergeState, PlannerEvent,
+    PlannerOutput,
 };
 use crate::timing::{Cycle, SettleTracker};
 
@@ -44,7 +45,7 @@ pub struct MergeFsm {
     reason: String,
     /// Why the last decision cycle of State 2 could not decide; reported on every step
     /// until a cycle decides again (the diagnostic must not flap between cycles).
-    blocked: Option<String>,
+    blocked: Option<Unusable>,
 }
 
 impl MergeFsm {
@@ -84,16 +85,16 @@ impl MergeFsm {
     }
 
     /// Evaluates the strategy and the feasibility gate, or says which input blocks them.
-    fn decide(&self, inputs: &PlannerInputs, now: f64) -> Result<MergeDecision, String> {
+    fn decide(&self, inputs: &PlannerInputs, now: f64) -> Result<MergeDecision, Unusable> {
         let age = self.cfg.max_input_age_s();
         let m = &self.cfg.merge;
-        let ego = fresh("ego", inputs.ego.as_ref(), now, age)?;
+        let ego = fresh(Input::Ego, inputs.ego.as_ref(), now, age)?;
         // Every strategy needs fresh, valid surroundings (no stale sensor stream behind them),
         // the risk rule included: its posteriors are only as good as the gaps they came from.
-        let around = || fresh("surroundings", inputs.around.as_ref(), now, age);
+        let around = || fresh(Input::Surroundings, inputs.around.as_ref(), now, age);
         around()?;
         let mut d = match m.strategy {
-            MergeStrategy::Risk => risk_rule(fresh("risk", inputs.risk.as_ref(), now, age)?),
+            MergeStrategy::Risk => risk_rule(fresh(Input::Risk, inputs.risk.as_ref(), now, age)?),
             s @ (MergeStrategy::Gap50 | MergeStrategy::Gap85) => {
                 let pair = if s == MergeStrategy::Gap50 {
                     &m.critical_gaps.gap50
@@ -116,18 +117,21 @@ impl MergeFsm {
         let mut decision = None;
         let mut fail_safe = None;
         if self.last_now.is_some_and(|t| now < t) || !now.is_finite() {
-            fail_safe = Some(format!(
-                "time went backwards or is not finite (now = {now})"
-            ));
+            fail_safe = Some(FailSafe::Time { now });
             return self.output(now, events, decision, fail_safe);
         }
         self.last_now = Some(now);
         self.state_since.get_or_insert(now);
-        let ego = fresh("ego", inputs.ego.as_ref(), now, self.cfg.max_input_age_s());
+        let ego = fresh(
+            Input::Ego,
+            inputs.ego.as_ref(),
+            now,
+            self.cfg.max_input_age_s(),
+        );
         let ego = match ego {
             Ok(e) => Some(*e),
             Err(r) => {
-                fail_safe = Some(r);
+                fail_safe = Some(FailSafe::Input(r));
                 None
             }
         };
@@ -170,7 +174,7 @@ impl MergeFsm {
             self.blocked = None;
         }
         if fail_safe.is_none() {
-            fail_safe = self.blocked.clone();
+            fail_safe = self.blocked.clone().map(FailSafe::Input);
         }
         if self.state == MergeState::Perform {
             let target = self.cfg.merge.target_lane;
@@ -202,7 +206,7 @@ impl MergeFsm {
         now: f64,
         events: Vec<PlannerEvent>,
         decision: Option<DecisionRecord>,
-        fail_safe: Option<String>,
+        fail_safe: Option<FailSafe>,
     ) -> PlannerOutput {
         let target_lane = match self.state {
             MergeState::Perform => self.cfg.merge.target_lane,
@@ -211,7 +215,7 @@ impl MergeFsm {
         PlannerOutput {
             stamp_s: now,
             time_in_state_s: (now - self.state_since.unwrap_or(now)).max(0.0),
-            state: PlannerState::Merge(self.state),
+            state: FsmState::Merge(self.state),
             target_lane,
             follow_lane: target_lane,
             stop_at_merge_end: self.state != MergeState::Perform

@@ -7,15 +7,15 @@
 //!   the critical lag gap. A side with no vehicle seen has an unbounded gap.
 
 use crate::config::{GapPair, MergeStrategy};
-use crate::inputs::{MergeRisk, SideRisk, Surroundings};
+use crate::inputs::{MergeRiskView, SideRiskView, SurroundingsView};
 use crate::output::MergeDecision;
 
-fn used_posterior(s: &SideRisk) -> f64 {
+fn used_posterior(s: &SideRiskView) -> f64 {
     if s.seen { s.posterior } else { 0.0 }
 }
 
 /// The risk-based rule, at the threshold the risk node sent with the posteriors.
-pub fn risk_rule(risk: &MergeRisk) -> MergeDecision {
+pub fn risk_rule(risk: &MergeRiskView) -> MergeDecision {
     let threshold = risk.threshold;
     let (lead, lag) = (used_posterior(&risk.lead), used_posterior(&risk.lag));
     MergeDecision {
@@ -34,7 +34,7 @@ pub fn risk_rule(risk: &MergeRisk) -> MergeDecision {
 /// The gap-based rule with the critical gaps `critical` (`strategy` is recorded only).
 pub fn gap_rule(
     strategy: MergeStrategy,
-    around: &Surroundings,
+    around: &SurroundingsView,
     critical: &GapPair,
 ) -> MergeDecision {
     let lead = around.lead.map(|n| n.gap_m);
@@ -89,8 +89,8 @@ mod tests {
     use super::*;
     use crate::inputs::Neighbour;
 
-    fn side(seen: bool, posterior: f64) -> SideRisk {
-        SideRisk { seen, posterior }
+    fn side(seen: bool, posterior: f64) -> SideRiskView {
+        SideRiskView { seen, posterior }
     }
 
     #[test]
@@ -106,7 +106,7 @@ mod tests {
             (side(false, 1.0), side(false, 1.0), true),
         ];
         for (i, (lead, lag, want)) in rows.into_iter().enumerate() {
-            let d = risk_rule(&MergeRisk {
+            let d = risk_rule(&MergeRiskView {
                 lead,
                 lag,
                 threshold: 0.5,
@@ -137,10 +137,10 @@ mod tests {
             (Some(-1.0), None, false),
         ];
         for (i, (lead, lag, want)) in rows.into_iter().enumerate() {
-            let around = Surroundings {
+            let around = SurroundingsView {
                 lead: lead.map(n),
                 lag: lag.map(n),
-                ..Surroundings::default()
+                ..SurroundingsView::default()
             };
             let d = gap_rule(MergeStrategy::Gap85, &around, &crit);
             assert_eq!(d.safe, want, "row {i}: {d:?}");

@@ -1,64 +1,32 @@
 //! `controller`: `/perception/surroundings` + `/planner/state` -> `/control/command`
 //! (`ackermann_msgs/AckermannDriveStamped`: acceleration, steering angle, speed one step
-//! ahead), with the IDM + lateral MPC controller stage of the in-process runner
-//! (`riskmerge_experiment::controller::ControllerStage`, on `riskmerge_control`).
+//! ahead), with the controller stage the in-process runner runs
+//! (`riskmerge_control::stage::ControllerStage`, which holds the fail-safe policies).
 //!
 //! Lockstep: the command of stamp t_k is computed once both inputs stamped t_k are there.
 //! Real time: every new `Surroundings` gives a command with the newest planner state.
-//! **Fail-safe**: with no planner state, or one older than `suite.planner_timeout_s`, the
-//! controller keeps its current lane and decelerates at `suite.safe_decel_mps2` (ERROR on
-//! `/diagnostics` until the planner is back). A non-finite command is never published: it
-//! is replaced by the same safe command. With no `Surroundings` for
-//! `suite.planner_timeout_s` in real time (perception gone) it publishes the hold command
-//! (straight wheels, the same deceleration) every period, stamped with the node clock.
+//! **Fail-safe** (in the stage): with no planner state, or one older than
+//! `fail_safe.planner_timeout_s` at the node's clock, the controller keeps its current lane
+//! and decelerates at `fail_safe.safe_decel_mps2` (ERROR on `/diagnostics` until the planner
+//! is back). An implausible `Surroundings` gets the hold command; a non-finite command is
+//! never published: it is replaced by the safe command. With no `Surroundings` for
+//! `fail_safe.planner_timeout_s` in real time (perception gone) it publishes the hold
+//! command (straight wheels, the same deceleration) every period, stamped with the node
+//! clock.
 
 use std::time::Duration;
 
 use riskmerge_control::ControllerConfig;
-use riskmerge_experiment::controller::ControllerStage;
+use riskmerge_control::stage::{ControllerStage, Fallback};
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
-use riskmerge_msgs::std_msgs::msg::Header;
-use riskmerge_suite::boundary::check_surroundings;
-use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
-use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
-use riskmerge_suite::suite_params::{
-    ClockMode, SuiteParams, generated_defaults, load, load_embedded,
-};
-use riskmerge_suite::topics;
-use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_perception::OUTPUT_FRAME_ID;
 use riskmerge_ros::{RosTime, setup_node};
 use riskmerge_sim_bridge::ScenarioConfig;
-
-/// The planner state the controller uses when the planner is silent: keep the lane,
-/// decelerate comfortably.
-fn safe_state(s: &Surroundings, suite: &SuiteParams) -> PlannerState {
-    PlannerState {
-        header: s.header.clone(),
-        target_lane: s.lane_index,
-        current_lane: s.lane_index,
-        has_accel_override: true,
-        accel_override_mps2: -suite.safe_decel_mps2,
-        reason: "controller fail-safe: planner silent".to_owned(),
-        ..PlannerState::default()
-    }
-}
-
-/// The last-resort command: straight wheels, comfortable braking, stamped `header`.
-fn hold(header: Header, suite: &SuiteParams) -> AckermannDriveStamped {
-    let mut c = AckermannDriveStamped {
-        header,
-        ..AckermannDriveStamped::default()
-    };
-    c.drive.acceleration = -suite.safe_decel_mps2 as f32;
-    c
-}
-
-fn finite(c: &AckermannDriveStamped) -> bool {
-    let d = &c.drive;
-    d.acceleration.is_finite() && d.steering_angle.is_finite() && d.speed.is_finite()
-}
+use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
+use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
+use riskmerge_suite::suite_params::{ClockMode, generated_defaults, load, load_embedded};
+use riskmerge_suite::topics;
+use riskmerge_suite::wait::{Ticker, Woke, wait_two};
 
 fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     let text = generated_defaults::<ControllerConfig>()?;
@@ -73,6 +41,7 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
         riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
     );
     let sim = load_embedded::<ScenarioConfig>(&ns.ros_args, sim_defaults)?;
+    // TODO(map): `map.lane_width_m` once `riskmerge_map` is on this branch.
     let mut stage = ControllerStage::new(&loaded.config, sim.road.lane_width)
         .map_err(|e| Fail(2, format!("controller configuration: {e}")))?;
     let node = &mut ns.node;
@@ -85,7 +54,7 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     let mut join: Join<Surroundings, PlannerState> = Join::default();
     let mut progress: Progress<AckermannDriveStamped> = Progress::default();
     let mut fail_safe = false;
-    let timeout_ns = (suite.planner_timeout_s * 1e9) as i64;
+    let timeout_ns = (loaded.config.fail_safe.planner_timeout_s * 1e9) as i64;
     let tick_ns = (1e9 / suite.rate_hz) as i64;
     let mut last_hold_ns = i64::MIN / 2;
     let mut silent = false;
@@ -102,13 +71,10 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
                 // comfortable braking, once per period, until surroundings come back.
                 if suite.clock_mode == ClockMode::Realtime {
                     let now = rt.clock.now().nanos();
-                    let quiet = progress.last_stamp().map(|l| now - l);
-                    if quiet.is_some_and(|q| q > timeout_ns) && now > last_hold_ns + tick_ns {
-                        let header = Header {
-                            stamp: riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now)),
-                            frame_id: OUTPUT_FRAME_ID.to_owned(),
-                        };
-                        command.publish(hold(header, &suite))?;
+                    let hold =
+                        stage.silence(&riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now)));
+                    if let Some(hold) = hold.filter(|_| now > last_hold_ns + tick_ns) {
+                        command.publish(hold)?;
                         last_hold_ns = now;
                         silent = true;
                         rt.warn(
@@ -154,34 +120,31 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
             if !matches!(progress.seen(k), Seen::Fresh) {
                 continue;
             }
-            fail_safe = p.is_none();
-            let state = p.unwrap_or_else(|| safe_state(&s, &suite));
+            // The planner state's age is judged by the surroundings' stamp it answers
+            // (lockstep: equal stamps; real time: the pairing above).
+            let out = stage.step(&s, p.as_ref(), &s.header.stamp);
+            fail_safe = out.planner_silent;
             if fail_safe {
                 rt.counters.fail_safe += 1;
             }
-            if let Err(e) = check_surroundings(&s) {
-                // Nothing of it can be trusted: straight wheels, comfortable braking.
-                rt.counters.rejected += 1;
-                rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
-                let c = hold(s.header.clone(), &suite);
-                rt.counters.processed += 1;
-                command.publish(c.clone())?;
-                progress.done(k, c);
-                continue;
-            }
-            let mut c = stage.step(&s, &state, &s.header.stamp);
-            if !finite(&c) {
-                rt.counters.rejected += 1;
-                rt.warn("command", "non-finite command replaced by the safe command");
-                c = stage.step(&s, &safe_state(&s, &suite), &s.header.stamp);
-                if !finite(&c) {
-                    c = hold(s.header.clone(), &suite);
+            match &out.fallback {
+                None => {}
+                Some(Fallback::Implausible(e)) => {
+                    rt.counters.rejected += 1;
+                    rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
+                }
+                Some(f @ (Fallback::NonFiniteCommand | Fallback::NonFiniteSafeCommand)) => {
+                    rt.counters.rejected += 1;
+                    rt.warn("command", &f.to_string());
                 }
             }
+            let c = out.command;
             rt.counters.processed += 1;
             command.publish(c.clone())?;
             progress.done(k, c);
-            silent = false;
+            if !matches!(out.fallback, Some(Fallback::Implausible(_))) {
+                silent = false;
+            }
         }
         let why = if silent {
             Some("perception silent: straight wheels and braking")

@@ -1,7 +1,8 @@
 //! `planner`: `/perception/surroundings` + `/risk/merge` -> `/planner/state` and
-//! `/planner/events` (`ManeuverEvent`), with `riskmerge_planner::stage::PlannerStage` (the
-//! in-process runner's code). The lane-change risk of its cycles is published by
-//! `risk_assessment` (`/risk/lane_change`, see `riskmerge_suite::lane_change_risk`).
+//! `/planner/events` (`ManeuverEvent`) and, in the lane-change scenario, `/risk/lane_change`
+//! (`LaneChangeRisk`, the stage-1a/1b/2 numbers of the cycles that evaluate a stage), with
+//! `riskmerge_planner::stage::PlannerStage` (the in-process runner's code, which also holds
+//! the plausibility check of its input and the silence rule).
 //!
 //! The scenario, strategy and mission lanes come from the shared `suite.*` parameters
 //! (`riskmerge_experiment::run::planner_config`, as in the runner). The `gap50` / `gap85`
@@ -13,12 +14,18 @@
 //! risk of t_k does not come within half of `suite.step_timeout_s`, e.g. the risk node
 //! rejected that input, the cycle runs without it, as the runner does). Real time: every new `Surroundings` runs a cycle with the newest
 //! risk; the stage's own freshness bounds make it fail safe on stale inputs. Within a cycle
-//! the events are written before the state (sim_bridge relies on it).
+//! the events (and the lane-change risk) are written before the state (sim_bridge relies on
+//! it).
 
 use std::time::{Duration, Instant};
 
-use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, MergeRisk, PlannerState, Surroundings};
-use riskmerge_suite::boundary::{check_surroundings, unknown};
+use riskmerge_msgs::riskmerge_msgs::msg::{
+    LaneChangeRisk, ManeuverEvent, MergeRisk, PlannerState, Surroundings,
+};
+use riskmerge_planner::PlannerConfig;
+use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+use riskmerge_planner::stage::{PlannerStage, StageOutput};
+use riskmerge_ros::{RosPublisher, setup_node};
 use riskmerge_suite::gaps::calibration_for;
 use riskmerge_suite::lockstep::{Join, Progress, Seen, stamp_ns};
 use riskmerge_suite::planning::{planner_setup, scenario};
@@ -26,14 +33,11 @@ use riskmerge_suite::runtime::{Fail, Runtime, exit_with};
 use riskmerge_suite::suite_params::{ClockMode, load};
 use riskmerge_suite::topics;
 use riskmerge_suite::wait::{Ticker, Woke, wait_two};
-use riskmerge_planner::PlannerConfig;
-use riskmerge_planner::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
-use riskmerge_planner::stage::{PlannerStage, StageOutput};
-use riskmerge_ros::{RosPublisher, setup_node};
 
 struct Outputs {
     state: RosPublisher<PlannerState>,
     events: RosPublisher<ManeuverEvent>,
+    lane_change_risk: RosPublisher<LaneChangeRisk>,
 }
 
 impl Outputs {
@@ -43,6 +47,9 @@ impl Outputs {
                 self.events.publish(e.clone())?;
             }
         }
+        if let Some(l) = &o.lane_change_risk {
+            self.lane_change_risk.publish(l.clone())?;
+        }
         self.state.publish(o.state.clone())?;
         Ok(())
     }
@@ -51,17 +58,9 @@ impl Outputs {
 /// The fail-safe reason of the last cycle, if it ran fail-safe.
 fn last_fail_safe(p: &Progress<StageOutput>) -> Option<String> {
     match p.last_stamp().map(|k| p.seen(k)) {
-        Some(Seen::Repeat(o)) => o.output.fail_safe.clone(),
+        Some(Seen::Repeat(o)) => o.output.fail_safe.as_ref().map(ToString::to_string),
         _ => None,
     }
-}
-
-/// Why the planner is blind at node time `now_ns` if its last cycle (stamp `last_ns`) is
-/// older than `max_age_s` (before the first cycle the run has not started: `None`).
-fn silence(now_ns: i64, last_ns: Option<i64>, max_age_s: f64) -> Option<String> {
-    let age = (now_ns - last_ns?) as f64 * 1e-9;
-    (age > max_age_s)
-        .then(|| format!("surroundings: none for {age:.3} s (> {max_age_s:.3} s): staying in lane"))
 }
 
 fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
@@ -101,10 +100,10 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
     let risk = node.subscription::<MergeRisk>(topics::MERGE_RISK, topics::pipeline())?;
     let out = Outputs {
         events: node.publisher(topics::PLANNER_EVENTS, topics::events())?,
+        lane_change_risk: node.publisher(topics::LANE_CHANGE_RISK, topics::pipeline())?,
         state: node.publisher(topics::PLANNER_STATE, topics::pipeline())?,
     };
     let mut rt = Runtime::new(node, loaded.use_sim_time)?;
-    let max_age_s = cfg.max_input_age_s();
     let mut ticker = Ticker::new(Duration::from_millis(20));
     let mut join: Join<Surroundings, MergeRisk> = Join::default();
     let mut progress: Progress<StageOutput> = Progress::default();
@@ -124,16 +123,8 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
             Woke::First(Err(e)) | Woke::Second(Err(e)) => rt.read_error(&e),
             Woke::First(Ok((s, _))) => {
                 let k = stamp_ns(&s.header.stamp);
-                // An implausible message is replaced by "nothing known" (the cycle of its
-                // stamp still runs, fail-safe, so lockstep goes on).
-                let s = match check_surroundings(&s) {
-                    Ok(()) => s,
-                    Err(e) => {
-                        rt.counters.rejected += 1;
-                        rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
-                        unknown(&s)
-                    }
-                };
+                // An implausible message is replaced by "nothing known" in the stage (the
+                // cycle of its stamp still runs, fail-safe, so lockstep goes on).
                 match progress.seen(k) {
                     Seen::Old => rt.old_input(surroundings.topic()),
                     Seen::Repeat(o) => {
@@ -177,6 +168,10 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
             }
             let o = stage.step(Some(&s), r.as_ref(), &s.header.stamp);
             rt.counters.processed += 1;
+            if let Some(e) = &o.rejected {
+                rt.counters.rejected += 1;
+                rt.warn("input", &format!("{}: rejected: {e}", surroundings.topic()));
+            }
             if let Some(why) = &o.output.fail_safe {
                 rt.counters.fail_safe += 1;
                 rt.warn("fail_safe", &format!("no maneuver: {why}"));
@@ -188,9 +183,9 @@ fn run(mut ns: riskmerge_ros::NodeSetup) -> Result<(), Fail> {
         // Real time: no surroundings at all (perception or sim_bridge gone) is stale input
         // too, though no cycle runs to say so.
         let silent = match suite.clock_mode {
-            ClockMode::Realtime => {
-                silence(rt.clock.now().nanos(), progress.last_stamp(), max_age_s)
-            }
+            ClockMode::Realtime => stage
+                .silence(&riskmerge_ros::clock::to_msg_time(rt.clock.now()))
+                .map(|f| f.to_string()),
             ClockMode::Lockstep => None,
         };
         let fail_safe = silent.or_else(|| last_fail_safe(&progress));
