@@ -314,12 +314,12 @@ impl Validate for MergeRiskView {
 /// The value of `input` if it is present, valid and fresh at `now`: its age
 /// `now − stamp_s` must lie in `[−max_age_s, max_age_s]` (a stamp from the future beyond
 /// the bound is as suspect as a stale one). Otherwise why, naming the input.
-pub fn fresh<'a, T: Validate>(
+pub fn fresh<T: Validate>(
     name: Input,
-    input: Option<&'a Stamped<T>>,
+    input: Option<&Stamped<T>>,
     now: f64,
     max_age_s: f64,
-) -> Result<&'a T, Unusable> {
+) -> Result<&T, Unusable> {
     let fail = |fault| Unusable { input: name, fault };
     let Some(s) = input else {
         return Err(fail(InputFault::Missing));
