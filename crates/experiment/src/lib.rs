@@ -35,9 +35,7 @@ pub mod soak_report;
 pub mod trace;
 
 /// One run's modules live in `riskmerge_run`; re-exported so the harness reads as one API.
-pub use riskmerge_run::{
-    calibration, controller, metrics, monitor, observe, perturb, run, source, spec,
-};
+pub use riskmerge_run::{calibration, metrics, monitor, observe, perturb, run, source, spec};
 
 pub use error::ExperimentError;
 pub use parallel::{Experiment, run_experiment, specs};

@@ -7,7 +7,7 @@
 //! messages a node would receive:
 //!
 //! backend → [`source`] (`Surroundings`) → `riskmerge_risk_assessment::stage` (`MergeRisk`) →
-//! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → [`controller`]
+//! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → `riskmerge_control::stage`
 //! (`AckermannDriveStamped`) → backend.
 //!
 //! - [`spec`]: [`Strategy`] and its names, [`RunSpec`], [`PerceptionKind`],
@@ -27,7 +27,6 @@
 #![warn(missing_docs)]
 
 pub mod calibration;
-pub mod controller;
 pub mod error;
 pub mod metrics;
 pub mod monitor;

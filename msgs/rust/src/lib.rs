@@ -19,6 +19,7 @@
 #![warn(missing_docs)]
 
 mod cdr;
+pub mod checks;
 mod registry;
 pub mod samples;
 mod support;

@@ -5,12 +5,9 @@
 //! in their node crates.
 //!
 //! Modules: [`embedded`] (sim_bridge's loading of the simulated sensors' entries),
-//! [`boundary`] (plausibility of a `Surroundings` at the reading nodes' boundary),
-//! [`lane_change_risk`] (the lane-change risk stage), [`faults`] (the `fault_injector`
+//! [`faults`] (the `fault_injector`
 //! relay's fault schedule).
 #![warn(missing_docs)]
 
-pub mod boundary;
 pub mod embedded;
 pub mod faults;
-pub mod lane_change_risk;

@@ -41,17 +41,8 @@ use riskmerge_planner::config::{
 use riskmerge_planner::node_params::PlannerNodeParams;
 use riskmerge_planner::stage::{PlannerStage, StageOutput};
 use riskmerge_ros::{NodeSetup, RosPublisher};
-use riskmerge_suite::boundary::{check_surroundings, unknown};
 
 const NAME: &str = "planner";
-
-/// Why the planner is blind at node time `now_ns` if its last cycle (stamp `last_ns`) is
-/// older than `max_age_s` (before the first cycle the run has not started: `None`).
-fn silence(now_ns: i64, last_ns: Option<i64>, max_age_s: f64) -> Option<String> {
-    let age = (now_ns - last_ns?) as f64 * 1e-9;
-    (age > max_age_s)
-        .then(|| format!("surroundings: none for {age:.3} s (> {max_age_s:.3} s): staying in lane"))
-}
 
 /// The critical-gap keys the merge strategy of `cfg` needs (none for `risk` and the lane
 /// change).
@@ -113,7 +104,6 @@ fn check_gaps(cfg: &PlannerConfig, ros_args: &RosArgs, fqn: &str) -> Result<(), 
 struct PlannerNode {
     stage: PlannerStage,
     clock_mode: ClockMode,
-    max_age_s: f64,
     input_topic: String,
     state: RosPublisher<PlannerState>,
     events: RosPublisher<ManeuverEvent>,
@@ -132,17 +122,13 @@ impl Node for PlannerNode {
         s: Surroundings,
         risk: Option<MergeRisk>,
     ) -> Result<StageOutput, NodeError> {
-        // An implausible message is replaced by "nothing known" (the cycle of its stamp
-        // still runs, fail-safe, so lockstep goes on).
-        let s = match check_surroundings(&s) {
-            Ok(()) => s,
-            Err(e) => {
-                rt.counters.rejected += 1;
-                rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
-                unknown(&s)
-            }
-        };
+        // The stage replaces an implausible message by "nothing known" (the cycle of its
+        // stamp still runs, fail-safe, so lockstep goes on) and says why.
         let o = self.stage.step(Some(&s), risk.as_ref(), &s.header.stamp);
+        if let Some(e) = &o.rejected {
+            rt.counters.rejected += 1;
+            rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
+        }
         if let Some(why) = &o.output.fail_safe {
             rt.counters.fail_safe += 1;
             rt.warn("fail_safe", &format!("no maneuver: {why}"));
@@ -169,7 +155,8 @@ impl Node for PlannerNode {
         // too, though no cycle runs to say so.
         let silent = match self.clock_mode {
             ClockMode::Realtime => {
-                silence(rt.clock.now().nanos(), last.map(|(k, _)| k), self.max_age_s)
+                let now = riskmerge_ros::clock::to_msg_time(rt.clock.now());
+                self.stage.silence(&now).map(|f| f.to_string())
             }
             ClockMode::Lockstep => None,
         };
@@ -197,7 +184,6 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let mut me = PlannerNode {
         stage,
         clock_mode: loaded.suite.clock_mode,
-        max_age_s: cfg.max_input_age_s(),
         input_topic: surroundings.topic().to_owned(),
         events: node.publisher(topics::PLANNER_EVENTS, topics::events())?,
         lane_change_risk: node.publisher(topics::LANE_CHANGE_RISK, topics::pipeline())?,

@@ -25,7 +25,6 @@ use riskmerge_risk_assessment::RiskConfig;
 use riskmerge_risk_assessment::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
 use riskmerge_risk_assessment::stage::RiskStage;
 use riskmerge_ros::{NodeSetup, RosPublisher};
-use riskmerge_suite::boundary::check_surroundings;
 
 const NAME: &str = "risk_assessment";
 
@@ -47,21 +46,18 @@ impl Node for RiskNode {
         s: Surroundings,
         _: Option<NoSecondary>,
     ) -> Result<Option<MergeRisk>, NodeError> {
-        let rejected: Result<(), String> = match check_surroundings(&s) {
-            Err(e) => Err(e.to_string()),
-            Ok(()) => match self.stage.step(&s) {
-                Ok(m) => {
-                    self.output.publish(m.clone())?;
-                    return Ok(Some(m));
-                }
-                Err(e) => Err(e.to_string()),
-            },
-        };
-        if let Err(e) = rejected {
-            rt.counters.rejected += 1;
-            rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
+        // The stage checks its input itself (plausibility, finiteness).
+        match self.stage.step(&s) {
+            Ok(m) => {
+                self.output.publish(m.clone())?;
+                Ok(Some(m))
+            }
+            Err(e) => {
+                rt.counters.rejected += 1;
+                rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
+                Ok(None)
+            }
         }
-        Ok(None)
     }
 
     fn republish(&mut self, m: &Option<MergeRisk>) -> Result<(), NodeError> {

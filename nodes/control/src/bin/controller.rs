@@ -21,94 +21,22 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use riskmerge_control::ControllerConfig;
+use riskmerge_control::stage::{ControllerStage, Fallback};
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
-use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
-use riskmerge_node::params::{ClockMode, generated_defaults, load_extra};
+use riskmerge_node::params::{ClockMode, generated_defaults, load};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
-use riskmerge_params::{Checker, NodeConfig, Range};
-use riskmerge_perception::OUTPUT_FRAME_ID;
 use riskmerge_ros::{NodeSetup, RosPublisher, RosTime};
-use riskmerge_run::controller::ControllerStage;
-use riskmerge_suite::boundary::check_surroundings;
-use serde::{Deserialize, Serialize};
 
 const NAME: &str = "controller";
 
-/// `fail_safe.*` (transitional here: the controller library's `FailSafeConfig`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-struct FailSafe {
-    planner_timeout_s: f64,
-    safe_decel_mps2: f64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-struct FailSafeParams {
-    fail_safe: FailSafe,
-}
-
-impl Default for FailSafe {
-    fn default() -> Self {
-        FailSafe {
-            planner_timeout_s: 0.1,
-            safe_decel_mps2: 1.7,
-        }
-    }
-}
-
-impl NodeConfig for FailSafeParams {
-    const NODE_NAME: &'static str = "controller";
-    fn validate(&self, c: &mut Checker) {
-        c.group("fail_safe", |c| {
-            let f = &self.fail_safe;
-            c.range("planner_timeout_s", f.planner_timeout_s, Range::positive());
-            c.range(
-                "safe_decel_mps2",
-                f.safe_decel_mps2,
-                Range::closed(0.1, 9.0),
-            );
-        });
-    }
-}
-
-/// The planner state the controller uses when the planner is silent: keep the lane,
-/// decelerate comfortably.
-fn safe_state(s: &Surroundings, f: &FailSafe) -> PlannerState {
-    PlannerState {
-        header: s.header.clone(),
-        target_lane: s.lane_index,
-        current_lane: s.lane_index,
-        has_accel_override: true,
-        accel_override_mps2: -f.safe_decel_mps2,
-        reason: "controller fail-safe: planner silent".to_owned(),
-        ..PlannerState::default()
-    }
-}
-
-/// The last-resort command: straight wheels, comfortable braking, stamped `header`.
-fn hold(header: Header, f: &FailSafe) -> AckermannDriveStamped {
-    let mut c = AckermannDriveStamped {
-        header,
-        ..AckermannDriveStamped::default()
-    };
-    c.drive.acceleration = -f.safe_decel_mps2 as f32;
-    c
-}
-
-fn finite(c: &AckermannDriveStamped) -> bool {
-    let d = &c.drive;
-    d.acceleration.is_finite() && d.steering_angle.is_finite() && d.speed.is_finite()
-}
-
 struct ControllerNode {
     stage: ControllerStage,
-    fail_safe: FailSafe,
-    clock_mode: ControllerClock,
+    clock_mode: ClockMode,
+    tick_ns: i64,
     input_topic: String,
     command: RosPublisher<AckermannDriveStamped>,
     /// The last cycle ran on the safe planner state.
@@ -116,14 +44,6 @@ struct ControllerNode {
     /// Real time: perception silent, hold commands going out.
     perception_silent: bool,
     last_hold_ns: i64,
-}
-
-/// What the tick does in each clock mode.
-#[derive(Debug, Clone, Copy)]
-struct ControllerClock {
-    mode: ClockMode,
-    timeout_ns: i64,
-    tick_ns: i64,
 }
 
 impl Node for ControllerNode {
@@ -138,32 +58,28 @@ impl Node for ControllerNode {
         s: Surroundings,
         p: Option<PlannerState>,
     ) -> Result<AckermannDriveStamped, NodeError> {
-        let f = self.fail_safe;
-        self.planner_silent = p.is_none();
+        // The stage applies the fail-safe policies (planner silence, implausible input,
+        // non-finite command); the planner state's age is judged by the surroundings' stamp
+        // it answers (lockstep: equal stamps; real time: the pairing of the receive loop).
+        let out = self.stage.step(&s, p.as_ref(), &s.header.stamp);
+        self.planner_silent = out.planner_silent;
         if self.planner_silent {
             rt.counters.fail_safe += 1;
         }
-        let state = p.unwrap_or_else(|| safe_state(&s, &f));
-        let c = if let Err(e) = check_surroundings(&s) {
-            // Nothing of it can be trusted: straight wheels, comfortable braking.
-            rt.counters.rejected += 1;
-            rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
-            hold(s.header.clone(), &f)
-        } else {
-            let mut c = self.stage.step(&s, &state, &s.header.stamp);
-            if !finite(&c) {
+        match &out.fallback {
+            None => self.perception_silent = false,
+            Some(Fallback::Implausible(e)) => {
                 rt.counters.rejected += 1;
-                rt.warn("command", "non-finite command replaced by the safe command");
-                c = self.stage.step(&s, &safe_state(&s, &f), &s.header.stamp);
-                if !finite(&c) {
-                    c = hold(s.header.clone(), &f);
-                }
+                rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
             }
-            self.perception_silent = false;
-            c
-        };
-        self.command.publish(c.clone())?;
-        Ok(c)
+            Some(f @ (Fallback::NonFiniteCommand | Fallback::NonFiniteSafeCommand)) => {
+                rt.counters.rejected += 1;
+                rt.warn("command", &f.to_string());
+                self.perception_silent = false;
+            }
+        }
+        self.command.publish(out.command.clone())?;
+        Ok(out.command)
     }
 
     fn republish(&mut self, c: &AckermannDriveStamped) -> Result<(), NodeError> {
@@ -183,21 +99,20 @@ impl Node for ControllerNode {
         }
     }
 
-    fn tick(&mut self, rt: &mut Runtime, last: Option<i64>) -> Result<(), NodeError> {
+    fn tick(&mut self, rt: &mut Runtime, _last: Option<i64>) -> Result<(), NodeError> {
         // Real time, perception silent: nothing to steer by, so straight wheels and
         // comfortable braking, once per period, until surroundings come back.
-        let k = self.clock_mode;
-        if k.mode != ClockMode::Realtime {
+        if self.clock_mode != ClockMode::Realtime {
             return Ok(());
         }
         let now = rt.clock.now().nanos();
-        let quiet = last.map(|l| now - l);
-        if quiet.is_some_and(|q| q > k.timeout_ns) && now > self.last_hold_ns + k.tick_ns {
-            let header = Header {
-                stamp: riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now)),
-                frame_id: OUTPUT_FRAME_ID.to_owned(),
-            };
-            self.command.publish(hold(header, &self.fail_safe))?;
+        let stamp = riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now));
+        if let Some(hold) = self
+            .stage
+            .silence(&stamp)
+            .filter(|_| now > self.last_hold_ns + self.tick_ns)
+        {
+            self.command.publish(hold)?;
             self.last_hold_ns = now;
             self.perception_silent = true;
             rt.warn(
@@ -225,29 +140,23 @@ impl Node for ControllerNode {
 fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let fqn = ns.node.fully_qualified_name();
     let text = generated_defaults::<ControllerConfig>()?;
-    let (loaded, own) = load_extra::<ControllerConfig, FailSafeParams>(
-        &fqn,
-        ns.node.name(),
+    let loaded = load::<ControllerConfig>(
+        &ns.node,
         &ns.ros_args,
         (&text, "<ControllerConfig::default()>"),
     )?;
     let map = loaded.map(&fqn)?;
     let stage = ControllerStage::new(&loaded.config, map.lane_width_m)
         .map_err(|e| NodeError::stage_config(NAME, e))?;
-    let f = own.fail_safe;
-    let timeout_ns = (f.planner_timeout_s * 1e9) as i64;
+    let timeout_ns = (loaded.config.fail_safe.planner_timeout_s * 1e9) as i64;
     let node = &mut ns.node;
     let surroundings =
         node.subscription::<Surroundings>(topics::SURROUNDINGS, topics::pipeline())?;
     let planner = node.subscription::<PlannerState>(topics::PLANNER_STATE, topics::pipeline())?;
     let mut me = ControllerNode {
         stage,
-        fail_safe: f,
-        clock_mode: ControllerClock {
-            mode: loaded.suite.clock_mode,
-            timeout_ns,
-            tick_ns: (1e9 / loaded.suite.rate_hz) as i64,
-        },
+        clock_mode: loaded.suite.clock_mode,
+        tick_ns: (1e9 / loaded.suite.rate_hz) as i64,
         input_topic: surroundings.topic().to_owned(),
         command: node.publisher(topics::COMMAND, topics::pipeline())?,
         planner_silent: false,
