@@ -9,8 +9,13 @@
 //! - `bag rerisk BAG [--config FILE] [--tolerance T]`: the risk stage re-run offline on the
 //!   perception topic, compared with the recorded `MergeRisk` (see [`rerisk`]).
 //! - `bag export BAG --topic T --csv [-o FILE]`: one topic, decoded and flattened to columns.
-//! - `bag recover BAG [-o OUT]`: rewrites a truncated file as a finished one (a directory in
-//!   place, with a new `metadata.yaml`).
+//! - `bag recover BAG [-o OUT | --in-place]`: rewrites a truncated or damaged bag as a
+//!   finished one, skipping damaged chunks: into a new file `NAME.recovered.mcap` (a directory
+//!   into `DIR.recovered/` with its `metadata.yaml`), or over the original with `--in-place`.
+//!
+//! Every subcommand reads bags as untrusted input: `--max-record-bytes N` (default
+//! [`DEFAULT_MAX_RECORD_BYTES`]) caps a record's and a chunk's size, besides the file's own
+//! size; `metadata.yaml` may only name files inside the bag directory.
 
 mod play;
 mod rerisk;
@@ -20,7 +25,10 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
+use riskmerge_recorder::bag::{info_of, resolve_with};
 use riskmerge_recorder::naming::utc_text;
+use riskmerge_recorder::reader::{DEFAULT_MAX_RECORD_BYTES, ReadOptions};
+use riskmerge_recorder::recover::RecoverOptions;
 use riskmerge_recorder::{BagError, BagForm, BagInfo};
 
 use super::UsageError;
@@ -28,6 +36,9 @@ use super::UsageError;
 /// Arguments of `riskmerge bag`.
 #[derive(Debug, Args)]
 pub struct BagArgs {
+    /// The largest MCAP record (and chunk, compressed or not) read, in bytes.
+    #[arg(long, global = true, default_value_t = DEFAULT_MAX_RECORD_BYTES)]
+    max_record_bytes: u64,
     #[command(subcommand)]
     cmd: BagCmd,
 }
@@ -61,13 +72,18 @@ enum BagCmd {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
-    /// Rewrite a truncated bag (kill -9) into a finished one with summary and indexes.
+    /// Rewrite a truncated or damaged bag (kill -9, full disk) into a finished one with
+    /// summary and indexes, skipping damaged chunks. Never overwrites without --in-place.
     Recover {
         /// The bag.
         bag: PathBuf,
-        /// Output file for a bare .mcap (default: NAME.recovered.mcap beside it).
-        #[arg(short, long)]
+        /// Output: a file for a bare .mcap (default NAME.recovered.mcap beside it), a new
+        /// directory for a bag directory (default DIR.recovered). Must not exist.
+        #[arg(short, long, conflicts_with = "in_place")]
         output: Option<PathBuf>,
+        /// Replace the original (temporary file, fsync, rename) instead of writing a new one.
+        #[arg(long)]
+        in_place: bool,
     },
 }
 
@@ -83,7 +99,10 @@ fn print_out(text: &str) -> anyhow::Result<()> {
 /// Bag errors the user can fix (wrong path, not a bag) exit with 2.
 fn classify(e: BagError) -> anyhow::Error {
     match e {
-        BagError::NotABag { .. } | BagError::Io { .. } | BagError::UnknownType { .. } => {
+        BagError::NotABag { .. }
+        | BagError::Io { .. }
+        | BagError::UnknownType { .. }
+        | BagError::Damaged { .. } => {
             anyhow::Error::new(UsageError(e.to_string()))
         }
         other => anyhow::Error::new(other),
@@ -92,9 +111,22 @@ fn classify(e: BagError) -> anyhow::Error {
 
 /// Runs `riskmerge bag ...`.
 pub fn run(args: BagArgs) -> anyhow::Result<()> {
+    if args.max_record_bytes < 64 {
+        return Err(UsageError(format!(
+            "--max-record-bytes {}: must be at least 64",
+            args.max_record_bytes
+        ))
+        .into());
+    }
+    let read = ReadOptions {
+        max_record_bytes: args.max_record_bytes,
+        ..ReadOptions::default()
+    };
     match args.cmd {
         BagCmd::Info { bag, json } => {
-            let info = riskmerge_recorder::info(&bag).map_err(classify)?;
+            let info = resolve_with(&bag, read)
+                .and_then(info_of)
+                .map_err(classify)?;
             let text = if json {
                 info_json(&info).to_string()
             } else {
@@ -102,8 +134,8 @@ pub fn run(args: BagArgs) -> anyhow::Result<()> {
             };
             print_out(&text)
         }
-        BagCmd::Play(a) => play::run(a),
-        BagCmd::Rerisk(a) => rerisk::run(a),
+        BagCmd::Play(a) => play::run(a, read),
+        BagCmd::Rerisk(a) => rerisk::run(a, read),
         BagCmd::Export {
             bag,
             topic,
@@ -113,15 +145,22 @@ pub fn run(args: BagArgs) -> anyhow::Result<()> {
             if !csv {
                 return Err(UsageError("bag export: give --csv (the only format)".into()).into());
             }
+            let files = resolve_with(&bag, read).map_err(classify)?;
             let report = match &output {
                 Some(p) => {
                     let f = std::fs::File::create(p)
                         .with_context(|| format!("cannot create {}", p.display()))?;
-                    riskmerge_recorder::export::export_csv(&bag, &topic, std::io::BufWriter::new(f))
+                    riskmerge_recorder::export::export_csv_of(
+                        &files,
+                        &topic,
+                        std::io::BufWriter::new(f),
+                    )
                 }
-                None => {
-                    riskmerge_recorder::export::export_csv(&bag, &topic, std::io::stdout().lock())
-                }
+                None => riskmerge_recorder::export::export_csv_of(
+                    &files,
+                    &topic,
+                    std::io::stdout().lock(),
+                ),
             }
             .map_err(classify)?;
             log::info!(
@@ -131,15 +170,36 @@ pub fn run(args: BagArgs) -> anyhow::Result<()> {
             );
             Ok(())
         }
-        BagCmd::Recover { bag, output } => {
-            let done = riskmerge_recorder::recover(&bag, output.as_deref()).map_err(classify)?;
+        BagCmd::Recover {
+            bag,
+            output,
+            in_place,
+        } => {
+            let options = RecoverOptions {
+                output,
+                in_place,
+                read,
+            };
+            let done = riskmerge_recorder::recover(&bag, &options).map_err(classify)?;
             let mut out = std::io::stdout().lock();
             for r in done {
-                let state = match (&r.stopped, r.was_finished) {
+                let mut state = match (&r.stopped, r.was_finished) {
                     (Some(why), _) => format!("truncated ({why})"),
                     (None, true) => "finished".to_owned(),
                     (None, false) => "truncated (no Data End record)".to_owned(),
                 };
+                if r.orphans > 0 {
+                    state.push_str(&format!(
+                        "; dropped {} message(s) whose channel record was damaged",
+                        r.orphans
+                    ));
+                }
+                for s in &r.skipped {
+                    state.push_str(&format!(
+                        "; skipped {} damaged byte(s) at offset {} ({})",
+                        s.bytes, s.offset, s.reason
+                    ));
+                }
                 writeln!(
                     out,
                     "{} [{state}] -> {}: {} message(s) on {} topic(s)",

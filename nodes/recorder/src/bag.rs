@@ -10,10 +10,13 @@ use yaml_rust2::YamlLoader;
 use crate::error::BagError;
 use crate::metadata::{BagSummary, TopicSummary};
 use crate::qos::from_yaml;
-use crate::reader::{FileScan, Flow, RecordedChannel, read_file};
+use crate::reader::{FileScan, Flow, ReadOptions, RecordedChannel, read_file_with};
 
 /// Name of a bag directory's metadata file.
 pub const METADATA_FILE: &str = "metadata.yaml";
+
+/// The largest `metadata.yaml` read (rosbag2 writes a few KB).
+pub const MAX_METADATA_BYTES: u64 = 16 << 20;
 
 /// The two forms of a bag.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -35,6 +38,37 @@ pub struct BagFiles {
     pub files: Vec<PathBuf>,
     /// Whether the directory has a `metadata.yaml`.
     pub has_metadata: bool,
+    /// How its files are read (size limits).
+    pub read_options: ReadOptions,
+}
+
+/// A `relative_file_paths` entry of `metadata.yaml`, confined to the bag directory: relative,
+/// and made only of plain names (no `..`, no root, no `.`-only path).
+fn confined(dir: &Path, name: &str) -> Result<PathBuf, String> {
+    use std::path::Component;
+    let rel = Path::new(name);
+    let mut plain = 0;
+    for c in rel.components() {
+        match c {
+            Component::Normal(_) => plain += 1,
+            Component::CurDir => {}
+            Component::ParentDir => return Err(format!("`{name}`: `..` leaves the bag directory")),
+            Component::RootDir | Component::Prefix(_) => {
+                return Err(format!("`{name}`: an absolute path leaves the bag directory"));
+            }
+        }
+    }
+    if plain == 0 {
+        return Err(format!("`{name}`: not a file name"));
+    }
+    let file = dir.join(rel);
+    // A symbolic link inside the directory must not lead out of it either.
+    if let (Ok(d), Ok(f)) = (dir.canonicalize(), file.canonicalize()) {
+        if !f.starts_with(&d) {
+            return Err(format!("`{name}`: leads out of the bag directory (symbolic link)"));
+        }
+    }
+    Ok(file)
 }
 
 /// Finds the MCAP files of the bag at `path`: the file itself, or a directory's
@@ -47,12 +81,22 @@ pub fn resolve(path: &Path) -> Result<BagFiles, BagError> {
             form: BagForm::File,
             files: vec![path.to_owned()],
             has_metadata: false,
+            read_options: ReadOptions::default(),
         });
     }
     let yaml_path = path.join(METADATA_FILE);
     let mut files = Vec::new();
     let has_metadata = yaml_path.is_file();
     if has_metadata {
+        let len = std::fs::metadata(&yaml_path)
+            .map_err(BagError::io(&yaml_path))?
+            .len();
+        if len > MAX_METADATA_BYTES {
+            return Err(BagError::NotABag {
+                path: yaml_path,
+                reason: format!("{len} bytes, above the limit of {MAX_METADATA_BYTES}"),
+            });
+        }
         let text = std::fs::read_to_string(&yaml_path).map_err(BagError::io(&yaml_path))?;
         let docs = YamlLoader::load_from_str(&text).map_err(|e| BagError::NotABag {
             path: yaml_path.clone(),
@@ -65,7 +109,11 @@ pub fn resolve(path: &Path) -> Result<BagFiles, BagError> {
                     path: yaml_path.clone(),
                     reason: "relative_file_paths: not a list of strings".to_owned(),
                 })?;
-                files.push(path.join(name));
+                let file = confined(path, name).map_err(|reason| BagError::NotABag {
+                    path: yaml_path.clone(),
+                    reason: format!("relative_file_paths: {reason}"),
+                })?;
+                files.push(file);
             }
         }
     }
@@ -90,6 +138,15 @@ pub fn resolve(path: &Path) -> Result<BagFiles, BagError> {
         form: BagForm::Directory,
         files,
         has_metadata,
+        read_options: ReadOptions::default(),
+    })
+}
+
+/// [`resolve`], reading with `options`.
+pub fn resolve_with(path: &Path, options: ReadOptions) -> Result<BagFiles, BagError> {
+    Ok(BagFiles {
+        read_options: options,
+        ..resolve(path)?
     })
 }
 
@@ -132,7 +189,7 @@ where
     let mut scans = Vec::new();
     let mut stop = false;
     for file in &files.files {
-        let scan = read_file(file, |c, h, d| {
+        let scan = read_file_with(file, &files.read_options, |c, h, d| {
             let flow = f(c, h, d)?;
             stop = flow == Flow::Stop;
             Ok(flow)
@@ -147,7 +204,11 @@ where
 
 /// Topics, counts and time range of the bag at `path` (file or directory).
 pub fn info(path: &Path) -> Result<BagInfo, BagError> {
-    let files = resolve(path)?;
+    info_of(resolve(path)?)
+}
+
+/// Topics, counts and time range of the bag `files`.
+pub fn info_of(files: BagFiles) -> Result<BagInfo, BagError> {
     let mut counts: BTreeMap<String, u64> = BTreeMap::new();
     let mut bounds: Option<(u64, u64)> = None;
     let scans = for_each_message(&files, |c, h, _| {
@@ -171,7 +232,7 @@ pub fn info(path: &Path) -> Result<BagInfo, BagError> {
             topics.push(TopicInfo {
                 summary: TopicSummary {
                     topic: c.topic.clone(),
-                    type_name: c.type_name.clone(),
+                    type_name: c.type_name().to_owned(),
                     type_hash: c.type_hash().to_owned(),
                     offers,
                     count: counts.get(&c.topic).copied().unwrap_or(0),

@@ -45,6 +45,17 @@ pub enum BagError {
         /// Why it is not a bag.
         reason: String,
     },
+    /// A damaged record where reading had to stop (the first record of a file, or with
+    /// nothing to resume at).
+    #[error("{path}: offset {offset}: {reason}")]
+    Damaged {
+        /// The file.
+        path: PathBuf,
+        /// File offset of the record.
+        offset: u64,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A message could not be decoded for export.
     #[error("topic `{topic}` message {index}: {reason}")]
     Decode {
@@ -60,7 +71,27 @@ pub enum BagError {
     Csv(#[from] csv::Error),
 }
 
+/// `ENOSPC` and `EDQUOT` on Linux.
+const NO_SPACE_ERRNOS: [i32; 2] = [28, 122];
+
+fn io_is_no_space(e: &std::io::Error) -> bool {
+    e.kind() == std::io::ErrorKind::StorageFull
+        || e.raw_os_error().is_some_and(|n| NO_SPACE_ERRNOS.contains(&n))
+}
+
 impl BagError {
+    /// Whether this is a full file system (no space left, or quota exceeded).
+    pub fn is_no_space(&self) -> bool {
+        match self {
+            BagError::Io { source, .. } => io_is_no_space(source),
+            BagError::Mcap {
+                source: mcap::McapError::Io(e),
+                ..
+            } => io_is_no_space(e),
+            _ => false,
+        }
+    }
+
     pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> BagError {
         let path = path.into();
         move |source| BagError::Io { path, source }

@@ -11,7 +11,7 @@ use std::sync::OnceLock;
 use riskmerge_msgs::samples::Sample;
 use riskmerge_msgs::{RosMessage, TypeVisitor, from_cdr, visit_all_types};
 
-use crate::bag::{for_each_message, resolve};
+use crate::bag::{BagFiles, for_each_message, resolve};
 use crate::error::BagError;
 use crate::flatten::flatten;
 use crate::reader::Flow;
@@ -62,21 +62,30 @@ pub const TIME_COLUMNS: [&str; 3] = ["log_time_ns", "publish_time_ns", "sequence
 /// Writes `topic` of the bag at `path` as CSV to `out`: a header row, then one row per
 /// message in play order; a column absent from a message (a shorter sequence) is empty.
 pub fn export_csv<W: Write>(path: &Path, topic: &str, out: W) -> Result<ExportReport, BagError> {
-    let files = resolve(path)?;
+    export_csv_of(&resolve(path)?, topic, out)
+}
+
+/// [`export_csv`] of the bag `files` (resolved with their read options).
+pub fn export_csv_of<W: Write>(
+    files: &BagFiles,
+    topic: &str,
+    out: W,
+) -> Result<ExportReport, BagError> {
     let mut rows: Vec<Row> = Vec::new();
     let mut columns: Vec<String> = Vec::new();
     let mut column_index: BTreeMap<String, usize> = BTreeMap::new();
     let mut seen_topic = false;
-    for_each_message(&files, |c, h, d| {
+    let path = files.root.as_path();
+    for_each_message(files, |c, h, d| {
         if c.topic != topic {
             return Ok(Flow::Continue);
         }
         seen_topic = true;
         let unknown = || BagError::UnknownType {
             topic: topic.to_owned(),
-            type_name: c.type_name.clone(),
+            type_name: c.type_name().to_owned(),
         };
-        let info = riskmerge_msgs::find_type(&c.type_name).ok_or_else(unknown)?;
+        let info = riskmerge_msgs::find_type(c.type_name()).ok_or_else(unknown)?;
         if !c.type_hash().is_empty() && c.type_hash() != info.type_hash {
             return Err(BagError::Decode {
                 topic: topic.to_owned(),
@@ -89,7 +98,7 @@ pub fn export_csv<W: Write>(path: &Path, topic: &str, out: W) -> Result<ExportRe
                 ),
             });
         }
-        let f = flattener(&c.type_name).ok_or_else(unknown)?;
+        let f = flattener(c.type_name()).ok_or_else(unknown)?;
         let cols = f(d).map_err(|reason| BagError::Decode {
             topic: topic.to_owned(),
             index: rows.len() as u64,

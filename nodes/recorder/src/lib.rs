@@ -16,7 +16,8 @@
 //! - [`metadata`]: `metadata.yaml` (rosbag2 format version 8) and the in-file `rosbag2` record.
 //! - [`reader`]: record-by-record reading that survives truncation; [`bag`]: file or
 //!   directory, and [`bag::info`] (topics, types, counts, start/end).
-//! - [`recover`]: rewrite a truncated file into a finished one.
+//! - [`recover`]: rewrite a truncated or damaged file into a finished one (a new file unless
+//!   asked to replace the original), skipping damaged chunks.
 //! - [`export`] + [`flatten`]: one topic to CSV via the generated `riskmerge_msgs` types.
 //! - [`config`]: the recorder node's parameters; [`naming`]: timestamped bag names.
 //! - [`sequence`]: loss accounting from the DDS writers' sequence numbers.
@@ -59,6 +60,6 @@ pub use config::{OutputForm, RecorderConfig};
 pub use error::BagError;
 pub use metadata::{BagSummary, TopicSummary, metadata_yaml};
 pub use qos::OfferedQos;
-pub use reader::{FileScan, Flow, RecordedChannel};
-pub use recover::{Recovered, recover, recover_file};
+pub use reader::{FileScan, Flow, ReadOptions, RecordedChannel, RecordedSchema, Skipped};
+pub use recover::{RecoverOptions, Recovered, recover, recover_file};
 pub use writer::{BagWriter, ChannelId, ChannelSpec, ChunkCompression, WriterOptions};

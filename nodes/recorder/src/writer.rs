@@ -5,8 +5,10 @@
 //! Durability: a chunk is closed and handed to the OS when it has been open for
 //! [`WriterOptions::chunk_interval`] (checked on every write and on [`BagWriter::poll`]) or
 //! holds [`WriterOptions::chunk_size`] bytes. A process killed with `kill -9` therefore loses
-//! only the open chunk: at most one chunk interval of data. Chunk CRCs are always computed
-//! (`mcap` 0.26 writes a wrong data-section CRC without them).
+//! only the open chunk: at most one chunk interval of data. Each closed chunk is also
+//! `fdatasync`ed, and the directory is fsynced when the file is created, so a power loss or
+//! kernel crash loses no more than that either. Chunk CRCs are always computed (`mcap` 0.26
+//! writes a wrong data-section CRC without them).
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -82,6 +84,17 @@ pub struct ChannelSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct ChannelId(u16);
 
+/// Bytes a message record takes in a chunk besides its data (opcode, length, channel id,
+/// sequence, log and publish time).
+const MESSAGE_RECORD_OVERHEAD: u64 = 9 + 2 + 4 + 8 + 8;
+
+/// Fsyncs the directory `dir` (what makes a created or renamed entry in it durable).
+pub fn sync_dir(dir: &Path) -> Result<(), BagError> {
+    File::open(dir)
+        .and_then(|d| d.sync_all())
+        .map_err(BagError::io(dir))
+}
+
 struct ChannelState {
     id: u16,
     spec: ChannelSpec,
@@ -94,7 +107,11 @@ struct ChannelState {
 pub struct BagWriter {
     path: PathBuf,
     inner: Writer<BufWriter<File>>,
+    /// The same open file, for `fdatasync` (the writer owns the buffered one).
+    sync: File,
     options: WriterOptions,
+    /// Uncompressed bytes of messages in the open chunk.
+    chunk_bytes: u64,
     schemas: BTreeMap<String, u16>,
     channels: Vec<ChannelState>,
     chunk_opened_ns: Option<u64>,
@@ -103,9 +120,14 @@ pub struct BagWriter {
 }
 
 impl BagWriter {
-    /// Creates (truncates) `path`.
+    /// Creates (truncates) `path` and fsyncs its directory.
     pub fn create(path: &Path, options: WriterOptions) -> Result<Self, BagError> {
         let file = File::create(path).map_err(BagError::io(path))?;
+        let sync = file.try_clone().map_err(BagError::io(path))?;
+        match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => sync_dir(p)?,
+            _ => sync_dir(Path::new("."))?,
+        }
         let compression = match options.compression {
             ChunkCompression::None => None,
             ChunkCompression::Zstd => Some(Compression::Zstd),
@@ -115,14 +137,17 @@ impl BagWriter {
             .profile(PROFILE)
             .library(concat!("riskmerge_recorder ", env!("CARGO_PKG_VERSION")))
             .compression(compression)
-            .chunk_size(Some(options.chunk_size.max(1)))
+            // Chunks are closed here (by size and time), so that each is fdatasynced.
+            .chunk_size(None)
             .calculate_chunk_crcs(true)
             .create(BufWriter::new(file))
             .map_err(BagError::mcap(path))?;
         Ok(Self {
             path: path.to_owned(),
             inner,
+            sync,
             options,
+            chunk_bytes: 0,
             schemas: BTreeMap::new(),
             channels: Vec::new(),
             chunk_opened_ns: None,
@@ -167,13 +192,13 @@ impl BagWriter {
         }
         let spec = ChannelSpec {
             topic: c.topic.clone(),
-            type_name: c.type_name.clone(),
+            type_name: c.type_name().to_owned(),
             offers: from_yaml(c.qos_yaml()).unwrap_or_default(),
         };
         let schema = (
-            c.type_name.as_str(),
-            c.schema_encoding.as_str(),
-            c.schema_data.as_slice(),
+            c.type_name(),
+            c.schema_encoding(),
+            c.schema_data(),
         );
         self.add_raw(
             spec,
@@ -282,7 +307,12 @@ impl BagWriter {
             Some((a, b)) => (a.min(log_time), b.max(log_time)),
         });
         self.chunk_opened_ns.get_or_insert(now_ns);
-        self.poll(now_ns)?;
+        self.chunk_bytes += MESSAGE_RECORD_OVERHEAD + data.len() as u64;
+        if self.chunk_bytes >= self.options.chunk_size.max(1) {
+            self.flush()?;
+        } else {
+            self.poll(now_ns)?;
+        }
         Ok(())
     }
 
@@ -299,15 +329,20 @@ impl BagWriter {
         }
     }
 
-    /// Closes the open chunk (if any) and flushes the file to the OS.
+    /// Closes the open chunk (if any), flushes the file to the OS and, if a chunk was closed,
+    /// `fdatasync`s it.
     pub fn flush(&mut self) -> Result<(), BagError> {
-        if self.chunk_opened_ns.take().is_some() {
+        let closed = self.chunk_opened_ns.take().is_some();
+        self.chunk_bytes = 0;
+        self.inner.flush().map_err(BagError::mcap(&self.path))?;
+        if closed {
             self.chunks_flushed += 1;
+            self.sync.sync_data().map_err(BagError::io(&self.path))?;
         }
-        self.inner.flush().map_err(BagError::mcap(&self.path))
+        Ok(())
     }
 
-    /// Chunks closed by time or on request so far.
+    /// Chunks closed (by time, size or on request) so far.
     pub fn chunks_flushed(&self) -> u64 {
         self.chunks_flushed
     }

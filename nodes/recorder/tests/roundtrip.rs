@@ -61,7 +61,7 @@ fn every_type_round_trips_byte_exact() {
         let scan = read_file(&path, |c, h, d| {
             got.push((c.topic.clone(), h.log_time, h.publish_time, d.to_vec()));
             assert_eq!(c.message_encoding, "cdr");
-            assert_eq!(c.schema_encoding, "ros2msg");
+            assert_eq!(c.schema_encoding(), "ros2msg");
             Ok(Flow::Continue)
         })
         .unwrap();
@@ -75,8 +75,8 @@ fn every_type_round_trips_byte_exact() {
         }
         // Schemas and hashes are the generated ones.
         for c in scan.channels.values() {
-            let info = riskmerge_msgs::find_type(&c.type_name).unwrap();
-            assert_eq!(c.schema_data, info.schema_text.as_bytes());
+            let info = riskmerge_msgs::find_type(c.type_name()).unwrap();
+            assert_eq!(c.schema_data(), info.schema_text.as_bytes());
             assert_eq!(c.type_hash(), info.type_hash);
             assert!(c.qos_yaml().contains("reliability: 1"), "{}", c.qos_yaml());
         }

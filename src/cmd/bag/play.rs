@@ -9,7 +9,8 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use riskmerge_recorder::bag::{for_each_message, resolve};
+use riskmerge_recorder::bag::{for_each_message, info_of, resolve_with};
+use riskmerge_recorder::reader::ReadOptions;
 use riskmerge_recorder::qos::from_yaml;
 use riskmerge_recorder::reader::Flow;
 use riskmerge_ros::{ClockPublisher, NodeHandle, RawPublisher, RosTime, Shutdown, qos};
@@ -69,7 +70,7 @@ fn offer_for(qos_yaml: &str, topic: &str) -> riskmerge_ros::QosProfile {
 }
 
 /// Runs `bag play`.
-pub fn run(a: PlayArgs) -> anyhow::Result<()> {
+pub fn run(a: PlayArgs, read: ReadOptions) -> anyhow::Result<()> {
     if !(a.rate.is_finite() && a.rate > 0.0) {
         return Err(UsageError(format!("--rate {}: must be a positive number", a.rate)).into());
     }
@@ -79,8 +80,8 @@ pub fn run(a: PlayArgs) -> anyhow::Result<()> {
     if !(a.wait_timeout.is_finite() && a.wait_timeout >= 0.0) {
         return Err(UsageError(format!("--wait-timeout {}: must be >= 0", a.wait_timeout)).into());
     }
-    let files = resolve(&a.bag).map_err(|e| UsageError(e.to_string()))?;
-    let info = riskmerge_recorder::info(&a.bag).map_err(|e| UsageError(e.to_string()))?;
+    let files = resolve_with(&a.bag, read).map_err(|e| UsageError(e.to_string()))?;
+    let info = info_of(files.clone()).map_err(|e| UsageError(e.to_string()))?;
     for t in &a.topics {
         if !info.summary.topics.iter().any(|s| &s.topic == t) {
             return Err(

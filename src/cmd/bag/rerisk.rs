@@ -11,7 +11,8 @@ use std::path::PathBuf;
 use clap::Args;
 use riskmerge_msgs::from_cdr;
 use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
-use riskmerge_recorder::bag::{for_each_message, resolve};
+use riskmerge_recorder::bag::{for_each_message, info_of, resolve_with};
+use riskmerge_recorder::reader::ReadOptions;
 use riskmerge_recorder::flatten::flatten;
 use riskmerge_recorder::reader::Flow;
 use riskmerge_risk_assessment::RiskConfig;
@@ -61,7 +62,7 @@ fn equal(a: &str, b: &str, tol: f64) -> bool {
 }
 
 /// Runs `bag rerisk`.
-pub fn run(a: ReriskArgs) -> anyhow::Result<()> {
+pub fn run(a: ReriskArgs, read: ReadOptions) -> anyhow::Result<()> {
     if !(a.tolerance.is_finite() && a.tolerance >= 0.0) {
         return Err(UsageError(format!("--tolerance {}: must be >= 0", a.tolerance)).into());
     }
@@ -72,8 +73,8 @@ pub fn run(a: ReriskArgs) -> anyhow::Result<()> {
         None => RiskConfig::default(),
     };
     let mut stage = RiskStage::new(config).map_err(|e| UsageError(e.to_string()))?;
-    let files = resolve(&a.bag).map_err(|e| UsageError(e.to_string()))?;
-    let info = riskmerge_recorder::info(&a.bag).map_err(|e| UsageError(e.to_string()))?;
+    let files = resolve_with(&a.bag, read).map_err(|e| UsageError(e.to_string()))?;
+    let info = info_of(files.clone()).map_err(|e| UsageError(e.to_string()))?;
     let perception = a
         .perception_topic
         .clone()

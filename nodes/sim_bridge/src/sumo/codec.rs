@@ -4,6 +4,12 @@
 
 use crate::sumo::error::SumoError;
 
+/// The largest TraCI message accepted from SUMO (its answers to riskmerge are a few KB: a
+/// step's subscriptions of a few hundred vehicles).
+pub const MAX_MESSAGE_BYTES: usize = 16 << 20;
+/// How deep compound values may nest (SUMO's own values nest at most 2 levels).
+pub const MAX_VALUE_DEPTH: usize = 8;
+
 /// Type tags of typed values.
 pub(crate) mod tag {
     pub const POSITION_2D: u8 = 0x01;
@@ -167,6 +173,21 @@ impl<'a> Reader<'a> {
         usize::try_from(n).map_err(|_| SumoError::Protocol(format!("negative {what} {n}")))
     }
 
+    /// A count of items that take at least `min_item` bytes each: more than the rest of the
+    /// message can hold is an error (before anything is allocated for them).
+    pub fn item_count(&mut self, what: &str, min_item: usize) -> Result<usize, SumoError> {
+        let at = self.pos;
+        let n = self.count(what)?;
+        let room = self.remaining() / min_item.max(1);
+        if n > room {
+            return Err(SumoError::Protocol(format!(
+                "{what} {n} at offset {at}: the {} byte(s) left hold at most {room}",
+                self.remaining()
+            )));
+        }
+        Ok(n)
+    }
+
     pub fn str(&mut self) -> Result<String, SumoError> {
         let n = self.count("string length")?;
         let b = self.take(n)?;
@@ -186,8 +207,12 @@ impl<'a> Reader<'a> {
             .ok_or_else(|| SumoError::Protocol(format!("extended length {long} < 5")))
     }
 
-    /// A typed value.
+    /// A typed value (compounds nested at most [`MAX_VALUE_DEPTH`] deep).
     pub fn value(&mut self) -> Result<Value, SumoError> {
+        self.value_at(0)
+    }
+
+    fn value_at(&mut self, depth: usize) -> Result<Value, SumoError> {
         let t = self.u8()?;
         Ok(match t {
             tag::UBYTE => Value::UByte(self.u8()?),
@@ -196,7 +221,8 @@ impl<'a> Reader<'a> {
             tag::DOUBLE => Value::Double(self.f64()?),
             tag::STRING => Value::Str(self.str()?),
             tag::STRINGLIST => {
-                let n = self.count("string list length")?;
+                // Each string takes at least its 4-byte length.
+                let n = self.item_count("string list length", 4)?;
                 let mut v = Vec::with_capacity(n.min(4096));
                 for _ in 0..n {
                     v.push(self.str()?);
@@ -205,10 +231,17 @@ impl<'a> Reader<'a> {
             }
             tag::POSITION_2D => Value::Pos2D(self.f64()?, self.f64()?),
             tag::COMPOUND => {
-                let n = self.count("compound length")?;
+                if depth >= MAX_VALUE_DEPTH {
+                    return Err(SumoError::Protocol(format!(
+                        "compound values nested deeper than {MAX_VALUE_DEPTH} at offset {}",
+                        self.pos - 1
+                    )));
+                }
+                // Each item takes at least its 1-byte type tag.
+                let n = self.item_count("compound length", 1)?;
                 let mut v = Vec::with_capacity(n.min(256));
                 for _ in 0..n {
-                    v.push(self.value()?);
+                    v.push(self.value_at(depth + 1)?);
                 }
                 Value::Compound(v)
             }
@@ -281,6 +314,47 @@ mod tests {
         assert_eq!(r.command_length().ok(), Some(301));
         let mut r = Reader::new(&c);
         assert_eq!(r.command_length().ok(), Some(9));
+    }
+
+    #[test]
+    fn hostile_counts_and_nesting_are_errors_without_allocation() {
+        // A string list claiming 2^31-1 strings in 5 bytes.
+        let e = Reader::new(&[0x0E, 0x7f, 0xff, 0xff, 0xff]).value();
+        assert!(
+            matches!(&e, Err(SumoError::Protocol(m)) if m.contains("string list length 2147483647")),
+            "{e:?}"
+        );
+        // A compound claiming 2^31-1 items.
+        let e = Reader::new(&[0x0F, 0x7f, 0xff, 0xff, 0xff, 0x07, 1]).value();
+        assert!(
+            matches!(&e, Err(SumoError::Protocol(m)) if m.contains("compound length")),
+            "{e:?}"
+        );
+        // Compounds of one compound, nested past the limit (and far past it: no stack
+        // overflow).
+        for depth in [MAX_VALUE_DEPTH + 1, 100_000] {
+            let mut b = Vec::new();
+            for _ in 0..depth {
+                b.extend([0x0F, 0, 0, 0, 1]);
+            }
+            b.extend([0x07, 1]);
+            let e = Reader::new(&b).value();
+            assert!(
+                matches!(&e, Err(SumoError::Protocol(m)) if m.contains("nested deeper")),
+                "{depth}: {e:?}"
+            );
+        }
+        // At the limit it is read.
+        let mut b = Vec::new();
+        for _ in 0..MAX_VALUE_DEPTH {
+            b.extend([0x0F, 0, 0, 0, 1]);
+        }
+        b.extend([0x07, 1]);
+        let mut want = Value::UByte(1);
+        for _ in 0..MAX_VALUE_DEPTH {
+            want = Value::Compound(vec![want]);
+        }
+        assert_eq!(Reader::new(&b).value().ok(), Some(want));
     }
 
     #[test]

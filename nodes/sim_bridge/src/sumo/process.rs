@@ -105,6 +105,18 @@ pub fn free_port() -> Result<u16, SumoError> {
         .map_err(|e| SumoError::io("reading the bound port", e))
 }
 
+/// Read and write timeout of the TraCI socket: one step of the scenarios takes SUMO
+/// milliseconds, so a minute without an answer means it hung.
+pub const TRACI_IO_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// Sets the read and write timeouts of a TraCI socket: a SUMO that stops answering (hung,
+/// stopped) becomes an I/O error instead of a hang.
+pub fn set_io_timeouts(s: &TcpStream, timeout: Duration) -> Result<(), SumoError> {
+    s.set_read_timeout(Some(timeout))
+        .and_then(|()| s.set_write_timeout(Some(timeout)))
+        .map_err(|e| SumoError::io("setting the TraCI socket timeouts", e))
+}
+
 /// A running `sumo`; killed and reaped on drop.
 #[derive(Debug)]
 pub struct SumoProcess {
@@ -189,6 +201,7 @@ impl SumoProcess {
             if let Ok(s) = TcpStream::connect_timeout(&addr, Duration::from_millis(200)) {
                 s.set_nodelay(true)
                     .map_err(|e| SumoError::io("setting TCP_NODELAY", e))?;
+                set_io_timeouts(&s, TRACI_IO_TIMEOUT)?;
                 return Ok(s);
             }
             if let Ok(Some(status)) = self.child.try_wait() {

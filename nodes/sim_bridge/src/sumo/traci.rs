@@ -8,7 +8,9 @@
 
 use std::io::{Read, Write};
 
-use crate::sumo::codec::{Reader, Value, Writer, frame_command, frame_message};
+use crate::sumo::codec::{
+    MAX_MESSAGE_BYTES, Reader, Value, Writer, frame_command, frame_message,
+};
 use crate::sumo::error::SumoError;
 
 /// Command and variable ids (TraCI constants, as in SUMO's `traci/constants.py`).
@@ -188,10 +190,26 @@ impl<S: Read + Write> Traci<S> {
             .ok()
             .and_then(|t| t.checked_sub(4))
             .ok_or_else(|| SumoError::Protocol(format!("message length {total}")))?;
-        let mut buf = vec![0u8; body];
-        self.stream
-            .read_exact(&mut buf)
+        if body > MAX_MESSAGE_BYTES {
+            return Err(SumoError::Protocol(format!(
+                "message length {total} above the limit of {MAX_MESSAGE_BYTES} bytes"
+            )));
+        }
+        // Grown as the bytes arrive, not allocated from the length field.
+        let mut buf = Vec::with_capacity(body.min(1 << 16));
+        let got = (&mut self.stream)
+            .take(body as u64)
+            .read_to_end(&mut buf)
             .map_err(|e| SumoError::io("reading a TraCI answer body", e))?;
+        if got < body {
+            return Err(SumoError::io(
+                "reading a TraCI answer body",
+                std::io::Error::new(
+                    std::io::ErrorKind::UnexpectedEof,
+                    format!("{got} of {body} bytes (did sumo exit?)"),
+                ),
+            ));
+        }
         Ok(buf)
     }
 
@@ -247,8 +265,9 @@ impl<S: Read + Write> Traci<S> {
             status(&mut r, cmd)?;
         }
         status(&mut r, id::CMD_SIMSTEP)?;
-        let n = r.i32()?;
-        let mut out = Vec::with_capacity(usize::try_from(n).unwrap_or(0));
+        // A subscription result takes at least 7 bytes (length, id, object length, count).
+        let n = r.item_count("subscription count", 7)?;
+        let mut out = Vec::with_capacity(n.min(4096));
         for _ in 0..n {
             out.push(subscription(&mut r)?);
         }
@@ -304,6 +323,73 @@ impl<S: Read + Write> Traci<S> {
         }
         self.closed = true;
         self.command(id::CMD_CLOSE, &[]).map(|_| ())
+    }
+}
+
+/// A byte stream that answers with scripted bytes (the fuzz input) and swallows requests.
+struct Scripted<'a> {
+    answers: &'a [u8],
+}
+
+impl Read for Scripted<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        self.answers.read(buf)
+    }
+}
+
+impl Write for Scripted<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// The body of the `traci_codec` fuzz target (and of its corpus replay test): `answers`
+/// plays SUMO. Byte 0 picks the client call (get version, a step with a batch, get a vehicle
+/// variable, subscribe, or a typed value decoded directly); the rest is what SUMO sends. A
+/// bad answer must be an error, never a panic or an allocation from a length field; a typed
+/// value that decodes re-encodes to the bytes it came from. Panics (the fuzz oracle) when
+/// that property fails.
+pub fn fuzz_answers(answers: &[u8]) {
+    let Some((&pick, rest)) = answers.split_first() else {
+        return;
+    };
+    let mut c = Traci::new(Scripted { answers: rest });
+    match pick % 5 {
+        0 => {
+            let _ = c.get_version();
+        }
+        1 => {
+            let mut b = Batch::default();
+            b.set_vehicle(id::VAR_SPEED, "av", &Value::Double(1.0));
+            if let Ok(results) = c.step_after(&b, 0.0) {
+                for r in results {
+                    assert!((0xe0..=0xef).contains(&r.response));
+                }
+            }
+        }
+        2 => {
+            let _ = c.get_vehicle(id::VAR_POSITION, "av");
+        }
+        3 => {
+            let _ = c.subscribe(
+                id::CMD_SUBSCRIBE_VEHICLE_VARIABLE,
+                "av",
+                &[id::VAR_SPEED, id::VAR_POSITION],
+            );
+        }
+        _ => {
+            let mut r = Reader::new(rest);
+            if let Ok(v) = r.value() {
+                let used = rest.len() - r.remaining();
+                let mut w = Writer::default();
+                w.value(&v);
+                // Doubles re-encode bit for bit (NaN payloads included).
+                assert_eq!(w.buf, rest[..used], "{v:?} does not re-encode to its bytes");
+            }
+        }
     }
 }
 

@@ -188,3 +188,49 @@ fn truncated_answer_is_an_error_not_a_panic() {
     let mut c = client(vec![0, 0, 0, 2]);
     assert!(c.get_version().is_err());
 }
+
+#[test]
+fn a_huge_message_length_is_refused_before_allocating() {
+    // SUMO claiming a 2 GiB answer: a protocol error naming the limit, nothing allocated.
+    let mut c = client(vec![0x7f, 0xff, 0xff, 0xff, 7]);
+    let e = c.get_version();
+    assert!(
+        matches!(&e, Err(SumoError::Protocol(m)) if m.contains("above the limit")),
+        "{e:?}"
+    );
+    // Within the limit but more than arrives: an I/O error, not a buffer of that size.
+    let mut c = client(vec![0, 0x10, 0, 0, 7, 0x00, 0]);
+    let e = c.get_version();
+    assert!(matches!(&e, Err(SumoError::Io { .. })), "{e:?}");
+}
+
+#[test]
+fn a_huge_subscription_count_is_an_error() {
+    // A step answer claiming 2^31-1 subscription results in 4 bytes.
+    let mut answer = ok_status(id::CMD_SIMSTEP);
+    answer.extend([0x7f, 0xff, 0xff, 0xff]);
+    let mut c = client(message(&[answer]));
+    let e = c.simulation_step(0.0);
+    assert!(
+        matches!(&e, Err(SumoError::Protocol(m)) if m.contains("subscription count")),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn a_silent_sumo_times_out() {
+    use std::net::{TcpListener, TcpStream};
+    use std::time::{Duration, Instant};
+    // A peer that accepts and never answers.
+    let listener = TcpListener::bind(("127.0.0.1", 0)).unwrap();
+    let addr = listener.local_addr().unwrap();
+    let stream = TcpStream::connect(addr).unwrap();
+    let _peer = listener.accept().unwrap();
+    crate::sumo::process::set_io_timeouts(&stream, Duration::from_millis(200)).unwrap();
+    let mut c = Traci::new(stream);
+    let start = Instant::now();
+    let e = c.get_version();
+    let waited = start.elapsed();
+    assert!(matches!(&e, Err(SumoError::Io { .. })), "{e:?}");
+    assert!(waited >= Duration::from_millis(150) && waited < Duration::from_secs(5), "{waited:?}");
+}

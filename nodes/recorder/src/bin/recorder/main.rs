@@ -17,7 +17,14 @@
 //! Stdout: the bag path on start (`bag: PATH`), and at the end one JSON line
 //! `{"bag": PATH, "counts": {"/topic": n, ...}, "writers": {"/topic": [{"gid", "first",
 //! "last", "received", "gaps"}, ...]}, "gaps": total}`. Exit status: 0 after a clean stop, 1
-//! on a run-time failure, 2 on bad parameters or environment.
+//! on a run-time failure, 2 on bad parameters or environment, [`EXIT_NO_SPACE`] (3) when the
+//! file system filled up (ENOSPC/EDQUOT): recording stops, what was received is written and
+//! the bag finished if the space allows (else it is left for `riskmerge bag recover`), and
+//! the final JSON line carries `"no_space": true`. `launch-scripts/run_suite.sh --respawn`
+//! does not restart a recorder that exits with 3 more than a few times, with back-off.
+//!
+//! The recorder's own `/diagnostics` are written into the bag directly when published
+//! (RustDDS does not deliver a participant's own samples to its readers).
 
 mod session;
 
@@ -29,7 +36,34 @@ use riskmerge_recorder::metadata::metadata_yaml;
 use riskmerge_recorder::naming::{bag_name, output_paths};
 use riskmerge_recorder::{BagWriter, OutputForm, RecorderConfig};
 use riskmerge_ros::{Check, Diagnostics, RosTime, setup_node};
-use session::{Session, wall_ns};
+use session::{Session, SessionError, wall_ns};
+
+/// Exit status when the file system is full (see the module documentation).
+const EXIT_NO_SPACE: u8 = 3;
+
+/// Why `run` failed.
+enum Failure {
+    /// Anything else: exit 1.
+    Other(String),
+    /// No space left: exit [`EXIT_NO_SPACE`].
+    NoSpace(String),
+}
+
+impl From<String> for Failure {
+    fn from(s: String) -> Self {
+        Failure::Other(s)
+    }
+}
+
+impl From<SessionError> for Failure {
+    fn from(e: SessionError) -> Self {
+        if e.is_no_space() {
+            Failure::NoSpace(e.to_string())
+        } else {
+            Failure::Other(e.to_string())
+        }
+    }
+}
 
 fn main() -> ExitCode {
     let mut setup = match setup_node("recorder", "/", std::env::args().skip(1)) {
@@ -56,8 +90,13 @@ fn main() -> ExitCode {
         }
     };
     match run(&mut setup, config) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+        Ok(None) => ExitCode::SUCCESS,
+        Ok(Some(e)) | Err(Failure::NoSpace(e)) => {
+            log::error!("disk full: {e}");
+            eprintln!("recorder: disk full: {e}");
+            ExitCode::from(EXIT_NO_SPACE)
+        }
+        Err(Failure::Other(e)) => {
             log::error!("{e}");
             eprintln!("recorder: {e}");
             ExitCode::from(1)
@@ -65,7 +104,12 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(), String> {
+/// Records until shutdown; `Ok(Some(why))` when it stopped early because the disk is full
+/// (the bag was finished nevertheless).
+fn run(
+    setup: &mut riskmerge_ros::NodeSetup,
+    config: RecorderConfig,
+) -> Result<Option<String>, Failure> {
     let name = if config.bag_name.is_empty() {
         bag_name(wall_ns() / 1_000_000_000)
     } else {
@@ -81,9 +125,15 @@ fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(
         OutputForm::Directory => std::fs::read_dir(&root).is_ok_and(|mut it| it.next().is_some()),
     };
     if occupied {
-        return Err(format!("{}: a bag of that name exists", root.display()));
+        return Err(format!("{}: a bag of that name exists", root.display()).into());
     }
-    let writer = BagWriter::create(&file, config.writer_options()).map_err(|e| e.to_string())?;
+    let writer = BagWriter::create(&file, config.writer_options()).map_err(|e| {
+        if e.is_no_space() {
+            Failure::NoSpace(e.to_string())
+        } else {
+            Failure::Other(e.to_string())
+        }
+    })?;
     println!("bag: {}", root.display());
     let _ = std::io::stdout().flush();
     log::info!("recording into {}", file.display());
@@ -97,6 +147,8 @@ fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(
     // `recording` on /diagnostics: sim_bridge's watchdog notices a recorder that went silent.
     let mut diagnostics = Diagnostics::new(&mut setup.node).map_err(|e| e.to_string())?;
     let bag_path = root.display().to_string();
+    let diagnostics_qos = riskmerge_ros::qos::diagnostics();
+    let mut no_space: Option<String> = None;
     while !shutdown.is_requested() {
         let (messages, topics) = session.totals();
         diagnostics.update(
@@ -105,33 +157,74 @@ fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(
                 .with("topics", topics),
         );
         let now = RosTime::from_nanos(i64::try_from(session.now_ns()).unwrap_or(i64::MAX));
-        if let Err(e) = diagnostics.publish_if_due(now) {
-            log::warn!("{e}");
-        }
-        if Instant::now() >= next_discovery {
-            session
-                .discover(&mut setup.node)
-                .map_err(|e| e.to_string())?;
-            next_discovery = Instant::now() + discovery;
-        }
-        let n = session.drain().map_err(|e| e.to_string())?;
-        if n == 0 {
-            shutdown.wait_timeout(idle);
+        let step = (|| -> Result<u64, SessionError> {
+            if diagnostics.state().is_due(now) {
+                let own = riskmerge_msgs::to_cdr(&diagnostics.state().to_message(now));
+                match diagnostics.publish_now(now) {
+                    Ok(()) => session.write_own(
+                        riskmerge_ros::diagnostics::DIAGNOSTICS_TOPIC,
+                        "diagnostic_msgs/msg/DiagnosticArray",
+                        &diagnostics_qos,
+                        own,
+                    )?,
+                    Err(e) => log::warn!("{e}"),
+                }
+            }
+            if Instant::now() >= next_discovery {
+                session.discover(&mut setup.node)?;
+                next_discovery = Instant::now() + discovery;
+            }
+            session.drain()
+        })();
+        match step {
+            Ok(0) => {
+                shutdown.wait_timeout(idle);
+            }
+            Ok(_) => {}
+            Err(e) if e.is_no_space() => {
+                // Stop taking samples; finish below with what was written.
+                no_space = Some(e.to_string());
+                break;
+            }
+            Err(e) => return Err(Failure::Other(e.to_string())),
         }
     }
-    // Samples that arrived while stopping.
-    std::thread::sleep(Duration::from_millis(50));
-    session.drain().map_err(|e| e.to_string())?;
+    if no_space.is_none() {
+        // Samples that arrived while stopping.
+        std::thread::sleep(Duration::from_millis(50));
+        if let Err(e) = session.drain() {
+            if !e.is_no_space() {
+                return Err(e.into());
+            }
+            no_space = Some(e.to_string());
+        }
+    }
     let counts = session.counts();
-    let summary = session.finish().map_err(|e| e.to_string())?;
+    let summary = match session.finish() {
+        Ok(s) => s,
+        Err(e) if e.is_no_space() => {
+            let why = no_space.unwrap_or_else(|| e.to_string());
+            return Err(Failure::NoSpace(format!(
+                "{why}; the bag {} is unfinished (`riskmerge bag recover` rewrites it \
+                 elsewhere)",
+                root.display()
+            )));
+        }
+        Err(e) => return Err(e.into()),
+    };
     if form == OutputForm::Directory {
         let file_name = file
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         let yaml = root.join(riskmerge_recorder::bag::METADATA_FILE);
-        std::fs::write(&yaml, metadata_yaml(&summary, &file_name))
-            .map_err(|e| format!("{}: {e}", yaml.display()))?;
+        if let Err(e) = std::fs::write(&yaml, metadata_yaml(&summary, &file_name)) {
+            let text = format!("{}: {e}", yaml.display());
+            if no_space.is_some() || e.raw_os_error() == Some(28) {
+                return Err(Failure::NoSpace(text));
+            }
+            return Err(Failure::Other(text));
+        }
     }
     let mut json = serde_json::Map::new();
     let mut writers = serde_json::Map::new();
@@ -168,8 +261,8 @@ fn run(setup: &mut riskmerge_ros::NodeSetup, config: RecorderConfig) -> Result<(
         counts.len()
     );
     let line = serde_json::json!({"bag": root.display().to_string(), "counts": json,
-        "writers": writers, "gaps": total_gaps});
+        "writers": writers, "gaps": total_gaps, "no_space": no_space.is_some()});
     println!("{line}");
     let _ = std::io::stdout().flush();
-    Ok(())
+    Ok(no_space)
 }

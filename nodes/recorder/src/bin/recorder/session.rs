@@ -24,6 +24,13 @@ pub enum SessionError {
     Bag(#[from] BagError),
 }
 
+impl SessionError {
+    /// The bag could not be written because the file system is full (ENOSPC / EDQUOT).
+    pub fn is_no_space(&self) -> bool {
+        matches!(self, SessionError::Bag(e) if e.is_no_space())
+    }
+}
+
 struct Recorded {
     sub: RawSubscription,
     channel: ChannelId,
@@ -57,11 +64,19 @@ struct Early {
 /// written with log time 0.
 const EARLY_LIMIT: usize = 10_000;
 
+/// A topic the recorder publishes itself and writes directly into the bag (RustDDS does not
+/// deliver a participant's own samples to its readers).
+struct Own {
+    channel: ChannelId,
+    count: u64,
+}
+
 /// Subscriptions, the open bag and the sim time.
 pub struct Session {
     config: RecorderConfig,
     writer: BagWriter,
     topics: BTreeMap<String, Recorded>,
+    own: BTreeMap<String, Own>,
     ignored: BTreeSet<String>,
     sim_now_ns: u64,
     clock_seen: bool,
@@ -81,6 +96,40 @@ fn flush_early(
     Ok(())
 }
 
+/// What decides a sample's log time.
+#[derive(Clone, Copy)]
+struct Timing {
+    use_sim_time: bool,
+    clock_seen: bool,
+    sim_now_ns: u64,
+}
+
+/// Writes one sample (or holds it until the first `/clock` with `use_sim_time`).
+fn store(
+    writer: &mut BagWriter,
+    early: &mut Vec<Early>,
+    timing: Timing,
+    sample: Early,
+) -> Result<(), BagError> {
+    let log_time = if timing.use_sim_time {
+        timing.sim_now_ns
+    } else {
+        sample.received
+    };
+    if timing.use_sim_time && !timing.clock_seen && early.len() < EARLY_LIMIT {
+        early.push(sample);
+        return Ok(());
+    }
+    let publish_time = sample.publish_time.unwrap_or(log_time);
+    writer.write(
+        sample.channel,
+        log_time,
+        publish_time,
+        &sample.data,
+        sample.received,
+    )
+}
+
 /// Wall-clock time (ns since the epoch): the receive time of a sample.
 pub fn wall_ns() -> u64 {
     SystemTime::now()
@@ -96,6 +145,7 @@ impl Session {
             config,
             writer,
             topics: BTreeMap::new(),
+            own: BTreeMap::new(),
             ignored: BTreeSet::new(),
             sim_now_ns: 0,
             clock_seen: false,
@@ -191,26 +241,21 @@ impl Session {
                         Err(e) => log::warn!("/clock: undecodable sample: {e}"),
                     }
                 }
-                let log_time = if self.config.use_sim_time {
-                    self.sim_now_ns
-                } else {
-                    received
-                };
                 let source_time = info
                     .source_timestamp()
                     .and_then(|t| u64::try_from(t.to_nanos()).ok());
-                if self.config.use_sim_time && !self.clock_seen && self.early.len() < EARLY_LIMIT {
-                    self.early.push(Early {
-                        channel: r.channel,
-                        publish_time: source_time,
-                        data: raw.0,
-                        received,
-                    });
-                } else {
-                    let publish_time = source_time.unwrap_or(log_time);
-                    self.writer
-                        .write(r.channel, log_time, publish_time, &raw.0, received)?;
-                }
+                let sample = Early {
+                    channel: r.channel,
+                    publish_time: source_time,
+                    data: raw.0,
+                    received,
+                };
+                let timing = Timing {
+                    use_sim_time: self.config.use_sim_time,
+                    clock_seen: self.clock_seen,
+                    sim_now_ns: self.sim_now_ns,
+                };
+                store(&mut self.writer, &mut self.early, timing, sample)?;
                 r.count += 1;
                 r.sequences
                     .note(info.publisher_gid(), info.sequence_number());
@@ -221,11 +266,71 @@ impl Session {
         Ok(n)
     }
 
+    fn timing(&self) -> Timing {
+        Timing {
+            use_sim_time: self.config.use_sim_time,
+            clock_seen: self.clock_seen,
+            sim_now_ns: self.sim_now_ns,
+        }
+    }
+
+    /// Writes a sample the recorder itself published on `topic` (unless its parameters
+    /// exclude the topic), timed like a received one.
+    pub fn write_own(
+        &mut self,
+        topic: &str,
+        type_name: &str,
+        offer: &riskmerge_ros::QosProfile,
+        data: Vec<u8>,
+    ) -> Result<(), SessionError> {
+        if !self.config.wants(topic) {
+            return Ok(());
+        }
+        let channel = match self.own.get(topic) {
+            Some(o) => o.channel,
+            None => {
+                let channel = self.writer.add_channel(ChannelSpec {
+                    topic: topic.to_owned(),
+                    type_name: type_name.to_owned(),
+                    offers: vec![OfferedQos::from_profile(offer)],
+                })?;
+                self.own.insert(topic.to_owned(), Own { channel, count: 0 });
+                channel
+            }
+        };
+        let received = wall_ns();
+        let publish_time = if self.config.use_sim_time && self.clock_seen {
+            Some(self.sim_now_ns)
+        } else if self.config.use_sim_time {
+            None
+        } else {
+            Some(received)
+        };
+        let sample = Early {
+            channel,
+            publish_time,
+            data,
+            received,
+        };
+        let timing = self.timing();
+        store(&mut self.writer, &mut self.early, timing, sample)?;
+        if let Some(o) = self.own.get_mut(topic) {
+            o.count += 1;
+        }
+        Ok(())
+    }
+
     /// Samples written so far (all topics) and the number of topics recorded.
     pub fn totals(&self) -> (u64, usize) {
+        let own_only = self
+            .own
+            .keys()
+            .filter(|t| !self.topics.contains_key(*t))
+            .count();
         (
-            self.topics.values().map(|r| r.count).sum(),
-            self.topics.len(),
+            self.topics.values().map(|r| r.count).sum::<u64>()
+                + self.own.values().map(|o| o.count).sum::<u64>(),
+            self.topics.len() + own_only,
         )
     }
 
@@ -239,16 +344,31 @@ impl Session {
         }
     }
 
-    /// Per-topic counts and writer sequence spans so far.
+    /// Per-topic counts (the recorder's own samples included) and writer sequence spans
+    /// so far.
     pub fn counts(&self) -> Vec<TopicCount> {
-        self.topics
+        let mut out: BTreeMap<&str, TopicCount> = self
+            .topics
             .iter()
-            .map(|(t, r)| TopicCount {
-                topic: t.clone(),
-                count: r.count,
-                sequences: r.sequences.clone(),
+            .map(|(t, r)| {
+                let c = TopicCount {
+                    topic: t.clone(),
+                    count: r.count,
+                    sequences: r.sequences.clone(),
+                };
+                (t.as_str(), c)
             })
-            .collect()
+            .collect();
+        for (t, o) in &self.own {
+            out.entry(t.as_str())
+                .or_insert_with(|| TopicCount {
+                    topic: t.clone(),
+                    count: 0,
+                    sequences: SequenceTracker::new(),
+                })
+                .count += o.count;
+        }
+        out.into_values().collect()
     }
 
     /// Finishes the bag (summary, statistics, indexes).
