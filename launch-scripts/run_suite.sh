@@ -28,7 +28,11 @@
 #   --respawn           restart a node (not sim_bridge) that exits before the run ends, as
 #                       ROS 2 launch's respawn="true" does; a respawned recorder writes a new
 #                       bag, NAME_1, NAME_2, ... (the first one stays as the kill left it)
-#   --respawn-delay S   wait this long before restarting (default 1)
+#   --respawn-delay S   wait this long before the first restart of a node; each further
+#                       restart of it waits twice as long, at most 30 s (default 1)
+#   --respawn-limit N   restart one node at most N times (default 5); past it a recorder
+#                       stays down (the run goes on unrecorded), another node ends the run
+#                       (a recorder that exits 3 found the disk full: it finished its bag)
 #   --node-args NODE "ARGS"  extra --ros-args for one node, e.g. a remapping
 #                       (--node-args risk_assessment "-r /risk/merge:=/faults/risk/merge")
 #   --fault "ARGS"      also start a fault_injector node with these --ros-args (repeatable),
@@ -46,7 +50,7 @@ condition=near-congested strategy=risk seed=1 sensor_seed=1 clock=lockstep
 perception=ground-truth backend=builtin duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
 rec_args=()
 rt_priority=10
-respawn=0 respawn_delay=1
+respawn=0 respawn_delay=1 respawn_limit=5
 declare -A node_args=()
 faults=()
 if [ "$scenario" = lane-change ]; then strategy=risk; fi
@@ -75,6 +79,7 @@ while [ $# -gt 0 ]; do
     --rt-priority) need "$@"; rt_priority=$2; shift 2 ;;
     --respawn) respawn=1; shift ;;
     --respawn-delay) need "$@"; respawn_delay=$2; shift 2 ;;
+    --respawn-limit) need "$@"; respawn_limit=$2; shift 2 ;;
     --node-args) [ $# -ge 3 ] || { echo "option --node-args needs NODE and ARGS" >&2; exit 2; }
       node_args[$2]="${node_args[$2]:-} $3"; shift 3 ;;
     --fault) need "$@"; faults+=("$2"); shift 2 ;;
@@ -129,7 +134,7 @@ sim_args=(-p "sim_bridge:backend:=$backend")
 [ -n "$warm_up" ] && sim_args+=(-p "sim_bridge:warm_up_s:=$warm_up")
 
 pids=()
-declare -A pid_name=() node_cmd=() respawns=()
+declare -A pid_name=() respawns=()
 cleanup() {
   trap - INT TERM EXIT
   local alive=()
@@ -147,9 +152,20 @@ cleanup() {
 trap 'cleanup; exit 130' INT TERM
 trap cleanup EXIT
 
+# Every node gets PR_SET_PDEATHSIG (setpriv, right before the binary so the pid stays the
+# node's): if this launcher dies, even by kill -9, the kernel signals its nodes and none is
+# left orphaned to answer the next run on the same domain (the recorder gets TERM, so that
+# it finishes its bag; the others KILL).
+pdeath=()
+if command -v setpriv >/dev/null && setpriv --pdeathsig KILL true 2>/dev/null; then
+  pdeath=(setpriv --pdeathsig)
+else
+  echo "note: setpriv --pdeathsig unavailable; nodes outlive a launcher killed with -9" >&2
+fi
 start() { # name, args...
   local n=$1; shift
-  node_cmd[$n]=$(printf '%q ' "$@")
+  # The node's arguments, NUL-separated, for a respawn (never re-parsed by the shell).
+  printf '%s\0' "$@" >"$log_dir/$n.args"
   local extra=()
   [ -n "${node_args[$n]:-}" ] && read -r -a extra <<<"${node_args[$n]}"
   # RISKMERGE_WRAP_<node>: a command prefix for that node, e.g. "ip netns exec host2" (it
@@ -161,24 +177,41 @@ start() { # name, args...
   [ "$n" = sim_bridge ] && [ ${#rt[@]} -gt 0 ] && prio=(chrt -f "$((rt_priority + 1))")
   local exe=$n
   case "$n" in fault_injector*) exe=fault_injector ;; esac
-  "${prio[@]}" "${wrap[@]}" "$bin/$exe" "$@" "${extra[@]}" >>"$log_dir/$n.out" 2>>"$log_dir/$n.log" &
+  local death=()
+  if [ ${#pdeath[@]} -gt 0 ]; then
+    death=("${pdeath[@]}" KILL)
+    [ "$n" = recorder ] && death=("${pdeath[@]}" TERM)
+  fi
+  "${prio[@]}" "${wrap[@]}" "${death[@]}" "$bin/$exe" "$@" "${extra[@]}" >>"$log_dir/$n.out" 2>>"$log_dir/$n.log" &
   pids+=($!)
   pid_name[$!]=$n
   echo "$! $n" >>"$log_dir/pids"
 }
-# Restarts node $1 (its last command line; a recorder gets the next bag name).
+# Restarts node $1 (its last arguments; a recorder gets the next bag name), waiting
+# respawn_delay * 2^(k-1) s (at most 30 s) before the k-th restart. Returns 1 past
+# respawn_limit restarts (the node is not restarted).
 respawn_node() {
   local n=$1
-  respawns[$n]=$(( ${respawns[$n]:-0} + 1 ))
-  local cmd=${node_cmd[$n]}
+  local k=$(( ${respawns[$n]:-0} + 1 ))
+  if [ "$k" -gt "$respawn_limit" ]; then
+    echo "not respawning $n: restarted $respawn_limit time(s) already (--respawn-limit)" >&2
+    return 1
+  fi
+  respawns[$n]=$k
+  local args=()
+  mapfile -d '' -t args <"$log_dir/$n.args"
   if [ "$n" = recorder ]; then
     local first
     first=$(grep -m1 '^bag:' "$log_dir/recorder.out" | sed 's/^bag: //')
-    cmd="$cmd -p bag_name:=$(basename "${first%.mcap}")_${respawns[$n]}"
+    # The first bag's name, not the previous respawn's.
+    [ "$k" -gt 1 ] && unset 'args[-1]' 'args[-2]'
+    args+=(-p "bag_name:=$(basename "${first%.mcap}")_$k")
   fi
-  echo "respawning $n (${respawns[$n]}) in ${respawn_delay} s" >&2
-  sleep "$respawn_delay"
-  eval "start $n $cmd"
+  local delay
+  delay=$(awk -v d="$respawn_delay" -v k="$k" 'BEGIN { x = d * 2 ^ (k - 1); if (x > 30) x = 30; print x }')
+  echo "respawning $n ($k) in $delay s" >&2
+  sleep "$delay"
+  start "$n" "${args[@]}"
 }
 if [ "$record" = 1 ]; then
   start recorder --ros-args --params-file "$root/config/recorder.param.yaml" -p use_sim_time:=true \
@@ -216,7 +249,13 @@ while kill -0 "$sim_pid" 2>/dev/null; do
       unset "pid_name[$p]"
       if [ "$respawn" = 1 ]; then
         echo "$n (pid $p) exited with status $rc" >&2
-        respawn_node "$n"
+        [ "$n" = recorder ] && [ $rc = 3 ] && echo "recorder: the disk is full" >&2
+        if ! respawn_node "$n"; then
+          if [ "$n" != recorder ]; then
+            echo "$n is down for good (logs: $log_dir)" >&2; exit 1
+          fi
+          echo "the run goes on without recording" >&2
+        fi
       elif [ $rc -ne 0 ]; then
         echo "a node exited early with status $rc (logs: $log_dir)" >&2; tail -n 5 "$log_dir"/*.log >&2; exit 1
       fi

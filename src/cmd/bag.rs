@@ -102,9 +102,7 @@ fn classify(e: BagError) -> anyhow::Error {
         BagError::NotABag { .. }
         | BagError::Io { .. }
         | BagError::UnknownType { .. }
-        | BagError::Damaged { .. } => {
-            anyhow::Error::new(UsageError(e.to_string()))
-        }
+        | BagError::Damaged { .. } => anyhow::Error::new(UsageError(e.to_string())),
         other => anyhow::Error::new(other),
     }
 }

@@ -260,6 +260,12 @@ def test_live_recording_loses_nothing(tmp_path: Path) -> None:
     assert dict(check_with_rosbags(bag)) == final['counts']
     merge_topic = next(t for t in info['topics'] if t['topic'] == '/risk/merge')
     assert merge_topic['reliable'] is True  # the talker offers reliable (qos::state)
+    # The recorder's own /diagnostics are in the bag (written directly: RustDDS does not
+    # deliver a participant's own samples), about one per second of the run.
+    own = [s for m in decode_with_mcap_ros2(mcap_file(bag)).get('/diagnostics', [])
+           for s in m.status if s.name == 'recorder: recording']
+    assert len(own) >= 2, final['counts']
+    assert all(s.hardware_id == 'recorder' for s in own)
 
 
 def test_kill9_then_info_and_recover(tmp_path: Path) -> None:
@@ -285,7 +291,21 @@ def test_kill9_then_info_and_recover(tmp_path: Path) -> None:
     assert info['finished'] is False and info['has_footer'] is False
     counts = {t['topic']: t['count'] for t in info['topics']}
     assert counts.get('/risk/merge', 0) > 0
+    original = {f.name: f.read_bytes() for f in bag.iterdir()}
+    # By default a new directory: the original is not touched, and not overwritten twice.
     subprocess.run([riskmerge, 'bag', 'recover', bag], check=True, capture_output=True)
+    assert {f.name: f.read_bytes() for f in bag.iterdir()} == original
+    new = tmp_path / 'k9.recovered'
+    assert (new / 'metadata.yaml').is_file()
+    again = subprocess.run([riskmerge, 'bag', 'recover', bag], capture_output=True, text=True)
+    assert again.returncode == 2 and 'exists already' in again.stderr, again.stderr
+    fresh = json.loads(subprocess.run([riskmerge, 'bag', 'info', '--json', new],
+                                      check=True, capture_output=True, text=True).stdout)
+    assert fresh['finished'] is True and fresh['has_footer'] is True
+    assert {t['topic']: t['count'] for t in fresh['topics']} == counts
+    # --in-place replaces the original.
+    subprocess.run([riskmerge, 'bag', 'recover', '--in-place', bag], check=True,
+                   capture_output=True)
     after = json.loads(subprocess.run([riskmerge, 'bag', 'info', '--json', bag],
                                       check=True, capture_output=True, text=True).stdout)
     assert after['finished'] is True and after['has_footer'] is True
@@ -296,6 +316,74 @@ def test_kill9_then_info_and_recover(tmp_path: Path) -> None:
     # Lost at most the 0.2 s chunk interval (10 cycles of 20 ms) plus slack for the poll
     # loop and the time between the kill and reading the talker's log.
     assert merge[-1] >= at_kill - 1 - 25, (merge[-1], at_kill)
+
+
+def test_hostile_bags_are_clear_errors(tmp_path: Path) -> None:
+    riskmerge = binary('riskmerge')
+    # 20 bytes: the magic, then a record claiming 2^64-1 bytes. A clear error, exit 2.
+    huge = tmp_path / 'huge.mcap'
+    huge.write_bytes(b'\x89MCAP0\r\n' + b'\x05' + (2**64 - 1).to_bytes(8, 'little') + b'\0\0\0')
+    for args in (['info'], ['export', '--topic', '/a', '--csv']):
+        r = subprocess.run([riskmerge, 'bag', *args[:1], huge, *args[1:]], capture_output=True,
+                           text=True, timeout=60)
+        assert r.returncode == 2, (args, r.returncode, r.stderr)
+        assert 'huge.mcap: offset 8' in r.stderr and 'claims 18446744073709551615 bytes' in r.stderr, r.stderr
+    # A chunk (within the file) above --max-record-bytes.
+    bag, _ = write_samples(tmp_path, 'file')
+    r = subprocess.run([riskmerge, 'bag', 'info', '--max-record-bytes', '100', bag],
+                       capture_output=True, text=True, timeout=60)
+    assert 'above the limit of 100' in r.stdout + r.stderr, (r.stdout, r.stderr)
+    # metadata.yaml naming a file outside the directory.
+    d = tmp_path / 'evil'
+    d.mkdir()
+    (d / 'metadata.yaml').write_text(
+        'rosbag2_bagfile_information:\n  relative_file_paths:\n    - "../samples.mcap"\n')
+    r = subprocess.run([riskmerge, 'bag', 'info', d], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and '`..` leaves the bag directory' in r.stderr, r.stderr
+
+
+def is_root() -> bool:
+    return os.geteuid() == 0
+
+
+def test_full_disk_stops_the_recorder_with_exit_3(tmp_path: Path) -> None:
+    """On a small tmpfs the recorder runs out of space: it stops on its own with exit 3
+    (not 1), says so, and what it wrote is recoverable. Root is needed to mount; CI is root,
+    so there this is a failure, not a skip."""
+    if not is_root():
+        pytest.skip('needs root to mount a tmpfs')
+    mnt = tmp_path / 'small'
+    mnt.mkdir()
+    subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=2m', 'tmpfs', mnt], check=True)
+    try:
+        # Leave ~160 KB: a few seconds of the talker at 50 Hz.
+        (mnt / 'filler').write_bytes(b'\0' * (2 * 1024 * 1024 - 160 * 1024))
+        env = dds_env(tmp_path)
+        rec = subprocess.Popen(
+            [binary('recorder'), '--ros-args', '-p', f'output_dir:={mnt}',
+             '-p', 'bag_name:=full', '-p', 'chunk_interval_s:=0.2', '-p', 'compression:=none'],
+            env=env, stdout=subprocess.PIPE, stderr=(tmp_path / 'full.rec.log').open('w'),
+            text=True)
+        talk = start_talker(tmp_path, env, 'full')
+        try:
+            out, _ = rec.communicate(timeout=60)
+        finally:
+            for p in (talk, rec):
+                if p.poll() is None:
+                    p.kill()
+                    p.wait()
+        log = (tmp_path / 'full.rec.log').read_text()
+        assert rec.returncode == 3, (rec.returncode, log[-2000:])
+        assert 'disk full' in log, log[-2000:]
+        # What it wrote: recovered elsewhere, a run of consecutive cycles.
+        out_dir = tmp_path / 'full.recovered'
+        subprocess.run([binary('riskmerge'), 'bag', 'recover', mnt / 'full', '-o', out_dir],
+                       check=True, capture_output=True, timeout=60)
+        merge, _clock = recorded_cycles(out_dir)
+        assert len(merge) > 10, merge
+        assert merge == list(range(merge[0], merge[0] + len(merge)))
+    finally:
+        subprocess.run(['umount', '-l', mnt], check=False)
 
 
 def test_play_republishes_with_timing_and_qos(tmp_path: Path) -> None:

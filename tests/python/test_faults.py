@@ -258,7 +258,7 @@ def assert_raised_and_cleared(r: Run, name: str, words: str, after_ns: int) -> t
 def assert_bag_valid(bag: Path, recover: bool = False) -> dict[str, int]:
     riskmerge = str(BIN_DIR / "riskmerge")
     if recover:
-        subprocess.run([riskmerge, "bag", "recover", str(bag)], check=True,
+        subprocess.run([riskmerge, "bag", "recover", "--in-place", str(bag)], check=True,
                        capture_output=True, text=True, timeout=120)
     info = subprocess.run([riskmerge, "bag", "info", "--json", str(bag)], capture_output=True,
                           text=True, timeout=120)

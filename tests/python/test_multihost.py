@@ -30,17 +30,27 @@ def sh(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(list(args), capture_output=True, text=True, check=False)
 
 
+def must_run() -> bool:
+    return os.environ.get("CI") == "true" or os.environ.get("RISKMERGE_REQUIRE_NETNS") == "1"
+
+
+def skip_or_fail(why: str) -> None:
+    if must_run() and os.geteuid() == 0:
+        pytest.fail(why)
+    pytest.skip(why)
+
+
 @pytest.fixture
 def netns():
     if os.geteuid() != 0:
         pytest.skip("needs root to create a network namespace (ip netns add)")
     if shutil.which("ip") is None:
-        pytest.skip("needs iproute2 (`ip`)")
+        skip_or_fail("needs iproute2 (`ip`)")
     tag = uuid.uuid4().hex[:6]
     ns, host_if, ns_if = f"rm{tag}", f"rmh{tag}", f"rmn{tag}"
     r = sh("ip", "netns", "add", ns)
     if r.returncode != 0:
-        pytest.skip(f"cannot create a network namespace here: {r.stderr.strip()}")
+        skip_or_fail(f"cannot create a network namespace here: {r.stderr.strip()}")
     try:
         for cmd in (["ip", "link", "add", host_if, "type", "veth", "peer", "name", ns_if],
                     ["ip", "link", "set", ns_if, "netns", ns],
@@ -79,3 +89,54 @@ def test_risk_node_in_its_own_namespace_over_veth(netns: str):
     planner_log = (logs / "planner.log").read_text()
     assert f"UdpV4({NS_IP}:" in planner_log, "the planner never discovered the risk node's " \
         f"participant at {NS_IP}:\n{planner_log[-3000:]}"
+
+
+def demo() -> str:
+    return str(nodes.BIN_DIR / "riskmerge_ros_demo")
+
+
+def inject_from_second_host(netns: str, listener_prefix: list[str], domain: str) -> int:
+    """A listener on /control/command on this side with LOCALHOST discovery; a talker on the
+    second host (the namespace) that knows this host as a static peer publishes
+    /control/command for 15 s. Returns how many samples the listener received."""
+    remap = ["--ros-args", "-r", "/risk/merge:=/control/command"]
+    e = dict(os.environ, ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+             RUST_LOG="warn")
+    e.pop("ROS_STATIC_PEERS", None)
+    listener = subprocess.Popen(listener_prefix + [demo(), "listen", "--count", "5",
+                                                  "--timeout-s", "20"] + remap,
+                                env=e, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
+    te = dict(e, ROS_STATIC_PEERS=HOST_IP, ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET")
+    talker = subprocess.Popen(["ip", "netns", "exec", netns, demo(), "talk", "--count", "750",
+                               "--period-ms", "20"] + remap,
+                              env=te, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                              text=True)
+    try:
+        out, _err = listener.communicate(timeout=60)
+    finally:
+        for p in (listener, talker):
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+    return sum(1 for line in out.splitlines() if line.startswith("{"))
+
+
+def test_localhost_range_does_not_stop_a_second_host(netns: str):
+    """The exposure as it is (RustDDS 0.15): the sockets are bound to 0.0.0.0 and a peer on
+    the veth side injects /control/command. If this starts failing, RustDDS binds to
+    loopback now: update the README's "Network exposure" and participant.rs."""
+    domain = str(60 + os.getpid() % 40)
+    got = inject_from_second_host(netns, [], domain)
+    assert got >= 1, "no sample from the second host arrived (is the exposure fixed?)"
+
+
+def test_a_loopback_only_namespace_is_unreachable(netns: str):
+    """The recipe: the suite in a network namespace with only `lo` (`unshare -n` / `ip netns
+    exec`): the same injection from the second host reaches nothing."""
+    if shutil.which("unshare") is None:
+        skip_or_fail("needs unshare (util-linux)")
+    domain = str(60 + os.getpid() % 40)
+    prefix = ["unshare", "-n", "sh", "-c", "ip link set lo up && exec \"$0\" \"$@\""]
+    got = inject_from_second_host(netns, prefix, domain)
+    assert got == 0, f"{got} sample(s) from the second host reached the isolated listener"

@@ -36,8 +36,14 @@ fn bag(compression: ChunkCompression, chunks: u32) -> Vec<u8> {
         .expect("channel");
     for k in 0..chunks {
         let t = 1_000 + u64::from(k) * 10;
-        w.write(a, t, t, &to_cdr(&riskmerge_msgs::rosgraph_msgs::msg::Clock::sample(k)), t)
-            .expect("write");
+        w.write(
+            a,
+            t,
+            t,
+            &to_cdr(&riskmerge_msgs::rosgraph_msgs::msg::Clock::sample(k)),
+            t,
+        )
+        .expect("write");
         w.write(b, t + 1, t + 1, &to_cdr(&rm::MergeRisk::sample(k)), t + 5)
             .expect("write");
     }
@@ -121,6 +127,8 @@ fn main() {
         &t,
         "seed-value",
         4,
-        &[0x0F, 0, 0, 0, 2, 0x0E, 0, 0, 0, 2, 0, 0, 0, 1, b'a', 0, 0, 0, 2, b'b', b'c', 0x07, 7],
+        &[
+            0x0F, 0, 0, 0, 2, 0x0E, 0, 0, 0, 2, 0, 0, 0, 1, b'a', 0, 0, 0, 2, b'b', b'c', 0x07, 7,
+        ],
     );
 }

@@ -53,7 +53,11 @@ fn mcap_file(dir: &Path, bytes: &[u8], options: ReadOptions) {
     let skipped = read_all(&input, &skipping);
     if let (Some((p, _)), Some((s, _))) = (&plain, &skipped) {
         assert!(s.len() >= p.len(), "skipping read lost messages");
-        assert_eq!(&s[..p.len()], &p[..], "skipping read differs before the damage");
+        assert_eq!(
+            &s[..p.len()],
+            &p[..],
+            "skipping read differs before the damage"
+        );
     }
     match recover_file_with(&input, &output, &options) {
         Ok(r) => {
@@ -71,7 +75,10 @@ fn mcap_file(dir: &Path, bytes: &[u8], options: ReadOptions) {
             }
             assert!(scan_finished && footer, "recovered file is not finished");
         }
-        Err(_) => assert!(skipped.is_none(), "recover failed where the skipping read did not"),
+        Err(_) => assert!(
+            skipped.is_none(),
+            "recover failed where the skipping read did not"
+        ),
     }
 }
 
@@ -88,11 +95,18 @@ fn bag_dir(dir: &Path, yaml: &[u8]) {
         let root = bag.canonicalize().expect("bag directory");
         for f in &files.files {
             // Lexically inside, and not through a link (none exists here).
-            assert!(f.starts_with(&bag), "{} outside {}", f.display(), bag.display());
+            assert!(
+                f.starts_with(&bag),
+                "{} outside {}",
+                f.display(),
+                bag.display()
+            );
             let rel = f.strip_prefix(&bag).expect("prefix");
             assert!(
-                rel.components()
-                    .all(|c| matches!(c, std::path::Component::Normal(_) | std::path::Component::CurDir)),
+                rel.components().all(|c| matches!(
+                    c,
+                    std::path::Component::Normal(_) | std::path::Component::CurDir
+                )),
                 "{}",
                 rel.display()
             );

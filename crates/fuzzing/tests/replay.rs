@@ -37,7 +37,10 @@ fn every_corpus_seed_and_crash_artifact_replays() {
     for (target, body) in riskmerge_fuzzing::TARGETS {
         let seeds = replay(target, body, &fuzz.join("corpus").join(target));
         // Every target has committed seeds (an empty corpus would test nothing).
-        assert!(seeds >= 3, "{target}: only {seeds} seed(s) in fuzz/corpus/{target}");
+        assert!(
+            seeds >= 3,
+            "{target}: only {seeds} seed(s) in fuzz/corpus/{target}"
+        );
         replay(target, body, &fuzz.join("artifacts").join(target));
     }
 }
@@ -50,8 +53,11 @@ fn every_target_is_built_by_the_fuzz_package() {
             manifest.contains(&format!("name = \"{target}\"")),
             "fuzz/Cargo.toml has no [[bin]] {target}"
         );
-        let body = std::fs::read_to_string(fuzz_dir().join(format!("fuzz_targets/{target}.rs")))
-            .unwrap();
-        assert!(body.contains(&format!("riskmerge_fuzzing::{target}::run")), "{target}");
+        let body =
+            std::fs::read_to_string(fuzz_dir().join(format!("fuzz_targets/{target}.rs"))).unwrap();
+        assert!(
+            body.contains(&format!("riskmerge_fuzzing::{target}::run")),
+            "{target}"
+        );
     }
 }

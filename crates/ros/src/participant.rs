@@ -7,6 +7,13 @@
 //! local interfaces that route to each peer: those interfaces are added to the allowed set and
 //! discovery reaches the peer by multicast over that link. [`NetworkPlan::for_env`] is the pure
 //! mapping; [`create_context`] applies it.
+//!
+//! Exposure: neither knob binds a socket. RustDDS 0.15 binds all four listeners (SPDP and
+//! user traffic, unicast and multicast) to `0.0.0.0` with no option to do otherwise, so
+//! `LOCALHOST` limits what is discovered and advertised, not who can send to the ports: a
+//! peer on another host that unicasts SPDP to this host is discovered and its samples are
+//! received (`tests/python/test_multihost.py`). The working isolation is a network namespace
+//! with only `lo` (README, "Network exposure").
 
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, ToSocketAddrs, UdpSocket};
 

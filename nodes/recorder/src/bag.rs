@@ -54,7 +54,9 @@ fn confined(dir: &Path, name: &str) -> Result<PathBuf, String> {
             Component::CurDir => {}
             Component::ParentDir => return Err(format!("`{name}`: `..` leaves the bag directory")),
             Component::RootDir | Component::Prefix(_) => {
-                return Err(format!("`{name}`: an absolute path leaves the bag directory"));
+                return Err(format!(
+                    "`{name}`: an absolute path leaves the bag directory"
+                ));
             }
         }
     }
@@ -65,7 +67,9 @@ fn confined(dir: &Path, name: &str) -> Result<PathBuf, String> {
     // A symbolic link inside the directory must not lead out of it either.
     if let (Ok(d), Ok(f)) = (dir.canonicalize(), file.canonicalize()) {
         if !f.starts_with(&d) {
-            return Err(format!("`{name}`: leads out of the bag directory (symbolic link)"));
+            return Err(format!(
+                "`{name}`: leads out of the bag directory (symbolic link)"
+            ));
         }
     }
     Ok(file)

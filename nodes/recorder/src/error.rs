@@ -76,7 +76,8 @@ const NO_SPACE_ERRNOS: [i32; 2] = [28, 122];
 
 fn io_is_no_space(e: &std::io::Error) -> bool {
     e.kind() == std::io::ErrorKind::StorageFull
-        || e.raw_os_error().is_some_and(|n| NO_SPACE_ERRNOS.contains(&n))
+        || e.raw_os_error()
+            .is_some_and(|n| NO_SPACE_ERRNOS.contains(&n))
 }
 
 impl BagError {

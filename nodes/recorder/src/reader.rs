@@ -257,17 +257,15 @@ where
                 return Ok(());
             }
             let next = match self.read_record(&mut source, offset) {
-                Ok((len, next)) => {
-                    match next {
-                        Next::Continue => {
-                            records += 1;
-                            offset += RECORD_PREFIX + len;
-                            continue;
-                        }
-                        Next::Stop => return Ok(()),
-                        Next::Damaged(reason) => Damage { offset, reason },
+                Ok((len, next)) => match next {
+                    Next::Continue => {
+                        records += 1;
+                        offset += RECORD_PREFIX + len;
+                        continue;
                     }
-                }
+                    Next::Stop => return Ok(()),
+                    Next::Damaged(reason) => Damage { offset, reason },
+                },
                 Err(Ok(damage)) => damage,
                 Err(Err(e)) => return Err(e),
             };
@@ -430,7 +428,11 @@ where
 /// The channels (with their schemas) of the summary section of a finished file, found from
 /// its footer; empty when the footer or summary is unusable (best effort: only used to
 /// place messages whose channel record was in a damaged chunk).
-fn summary_channels(file: &File, size: u64, options: &ReadOptions) -> BTreeMap<u16, RecordedChannel> {
+fn summary_channels(
+    file: &File,
+    size: u64,
+    options: &ReadOptions,
+) -> BTreeMap<u16, RecordedChannel> {
     // Footer record: opcode, length 20, summary start, summary offset start, CRC; then magic.
     const FOOTER: u64 = RECORD_PREFIX + 20;
     let mut out = BTreeMap::new();

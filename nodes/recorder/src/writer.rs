@@ -195,11 +195,7 @@ impl BagWriter {
             type_name: c.type_name().to_owned(),
             offers: from_yaml(c.qos_yaml()).unwrap_or_default(),
         };
-        let schema = (
-            c.type_name(),
-            c.schema_encoding(),
-            c.schema_data(),
-        );
+        let schema = (c.type_name(), c.schema_encoding(), c.schema_data());
         self.add_raw(
             spec,
             schema,

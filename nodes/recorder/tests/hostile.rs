@@ -14,9 +14,7 @@ use std::time::Duration;
 use common::{samples, scratch};
 use riskmerge_recorder::reader::{Flow, ReadOptions, read_file, read_file_with};
 use riskmerge_recorder::recover::{RecoverOptions, recover, recover_file};
-use riskmerge_recorder::{
-    BagError, BagWriter, ChannelSpec, ChunkCompression, WriterOptions, bag,
-};
+use riskmerge_recorder::{BagError, BagWriter, ChannelSpec, ChunkCompression, WriterOptions, bag};
 
 /// Counts the largest single allocation (enough to catch a length turned into a buffer).
 struct Counting;
@@ -72,7 +70,12 @@ fn chunked_bag(path: &std::path::Path, compression: ChunkCompression) -> Vec<com
 #[test]
 fn a_20_byte_file_claiming_a_huge_record_is_a_clear_error() {
     let dir = scratch("hostile_small");
-    for (opcode, len) in [(0x05u8, u64::MAX), (0x06, 1 << 40), (0x03, 1 << 31), (0x05, 100)] {
+    for (opcode, len) in [
+        (0x05u8, u64::MAX),
+        (0x06, 1 << 40),
+        (0x03, 1 << 31),
+        (0x05, 100),
+    ] {
         let path = dir.join(format!("huge_{opcode}_{len}.mcap"));
         let mut b = MAGIC.to_vec();
         b.push(opcode);
@@ -89,7 +92,10 @@ fn a_20_byte_file_claiming_a_huge_record_is_a_clear_error() {
             text.contains(&format!("claims {len} bytes but only 3 follow")),
             "{text}"
         );
-        assert!(text.contains(&format!("huge_{opcode}_{len}.mcap")), "{text}");
+        assert!(
+            text.contains(&format!("huge_{opcode}_{len}.mcap")),
+            "{text}"
+        );
         // `bag info` says the same; recovery finds nothing to resume at and says so.
         assert!(bag::info(&path).is_err());
         let out = dir.join(format!("huge_{opcode}_{len}.out.mcap"));
@@ -111,7 +117,8 @@ fn a_20_byte_file_claiming_a_huge_record_is_a_clear_error() {
     };
     let e = read_file_with(&path, &options, |_, _, _| Ok(Flow::Continue)).unwrap_err();
     assert!(
-        e.to_string().contains("claims 5000 bytes, above the limit of 4096"),
+        e.to_string()
+            .contains("claims 5000 bytes, above the limit of 4096"),
         "{e}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
@@ -249,18 +256,26 @@ fn metadata_paths_must_stay_in_the_bag_directory() {
     std::fs::copy(&outside, bagdir.join("sub/in.mcap")).unwrap();
     std::os::unix::fs::symlink(&outside, bagdir.join("link.mcap")).unwrap();
     let yaml = |name: &str| {
-        format!("rosbag2_bagfile_information:\n  version: 8\n  relative_file_paths:\n    - \"{name}\"\n")
+        format!(
+            "rosbag2_bagfile_information:\n  version: 8\n  relative_file_paths:\n    - \"{name}\"\n"
+        )
     };
     for (name, why) in [
         ("../outside.mcap", "`..` leaves the bag directory"),
         ("sub/../../outside.mcap", "`..` leaves the bag directory"),
-        (outside.to_str().unwrap(), "an absolute path leaves the bag directory"),
+        (
+            outside.to_str().unwrap(),
+            "an absolute path leaves the bag directory",
+        ),
         ("link.mcap", "symbolic link"),
         (".", "not a file name"),
     ] {
         std::fs::write(bagdir.join("metadata.yaml"), yaml(name)).unwrap();
         let e = bag::resolve(&bagdir).unwrap_err().to_string();
-        assert!(e.contains("metadata.yaml") && e.contains(why), "{name}: {e}");
+        assert!(
+            e.contains("metadata.yaml") && e.contains(why),
+            "{name}: {e}"
+        );
     }
     // A plain relative path inside the directory is fine.
     std::fs::write(bagdir.join("metadata.yaml"), yaml("sub/in.mcap")).unwrap();
@@ -287,7 +302,11 @@ fn recover_writes_a_new_file_unless_in_place() {
     let done = recover(&path, &RecoverOptions::default()).unwrap();
     let out = dir.join("cut.recovered.mcap");
     assert_eq!(done[0].output, out);
-    assert_eq!(std::fs::read(&path).unwrap(), original, "the original is untouched");
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        original,
+        "the original is untouched"
+    );
     assert!(bag::info(&out).unwrap().finished());
     // A second run does not overwrite the first output.
     let e = recover(&path, &RecoverOptions::default()).unwrap_err();

@@ -10,9 +10,9 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use riskmerge_recorder::bag::{for_each_message, info_of, resolve_with};
-use riskmerge_recorder::reader::ReadOptions;
 use riskmerge_recorder::qos::from_yaml;
 use riskmerge_recorder::reader::Flow;
+use riskmerge_recorder::reader::ReadOptions;
 use riskmerge_ros::{ClockPublisher, NodeHandle, RawPublisher, RosTime, Shutdown, qos};
 
 use crate::cmd::UsageError;

@@ -12,9 +12,9 @@ use clap::Args;
 use riskmerge_msgs::from_cdr;
 use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
 use riskmerge_recorder::bag::{for_each_message, info_of, resolve_with};
-use riskmerge_recorder::reader::ReadOptions;
 use riskmerge_recorder::flatten::flatten;
 use riskmerge_recorder::reader::Flow;
+use riskmerge_recorder::reader::ReadOptions;
 use riskmerge_risk_assessment::RiskConfig;
 use riskmerge_risk_assessment::stage::RiskStage;
 

@@ -8,9 +8,7 @@
 
 use std::io::{Read, Write};
 
-use crate::sumo::codec::{
-    MAX_MESSAGE_BYTES, Reader, Value, Writer, frame_command, frame_message,
-};
+use crate::sumo::codec::{MAX_MESSAGE_BYTES, Reader, Value, Writer, frame_command, frame_message};
 use crate::sumo::error::SumoError;
 
 /// Command and variable ids (TraCI constants, as in SUMO's `traci/constants.py`).

@@ -232,5 +232,8 @@ fn a_silent_sumo_times_out() {
     let e = c.get_version();
     let waited = start.elapsed();
     assert!(matches!(&e, Err(SumoError::Io { .. })), "{e:?}");
-    assert!(waited >= Duration::from_millis(150) && waited < Duration::from_secs(5), "{waited:?}");
+    assert!(
+        waited >= Duration::from_millis(150) && waited < Duration::from_secs(5),
+        "{waited:?}"
+    );
 }

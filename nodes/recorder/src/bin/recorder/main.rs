@@ -183,6 +183,7 @@ fn run(
             Ok(_) => {}
             Err(e) if e.is_no_space() => {
                 // Stop taking samples; finish below with what was written.
+                log::error!("disk full: {e}; stopping and finishing the bag");
                 no_space = Some(e.to_string());
                 break;
             }
@@ -202,7 +203,8 @@ fn run(
     let counts = session.counts();
     let summary = match session.finish() {
         Ok(s) => s,
-        Err(e) if e.is_no_space() => {
+        // After a full disk the writer refuses further writes: any error is that one.
+        Err(e) if e.is_no_space() || no_space.is_some() => {
             let why = no_space.unwrap_or_else(|| e.to_string());
             return Err(Failure::NoSpace(format!(
                 "{why}; the bag {} is unfinished (`riskmerge bag recover` rewrites it \
