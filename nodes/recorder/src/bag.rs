@@ -65,12 +65,12 @@ fn confined(dir: &Path, name: &str) -> Result<PathBuf, String> {
     }
     let file = dir.join(rel);
     // A symbolic link inside the directory must not lead out of it either.
-    if let (Ok(d), Ok(f)) = (dir.canonicalize(), file.canonicalize()) {
-        if !f.starts_with(&d) {
-            return Err(format!(
-                "`{name}`: leads out of the bag directory (symbolic link)"
-            ));
-        }
+    if let (Ok(d), Ok(f)) = (dir.canonicalize(), file.canonicalize())
+        && !f.starts_with(&d)
+    {
+        return Err(format!(
+            "`{name}`: leads out of the bag directory (symbolic link)"
+        ));
     }
     Ok(file)
 }
