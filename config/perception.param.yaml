@@ -87,3 +87,4 @@ perception:
       radar_period_s: 0.05
       gps_period_s: 0.1
       odometry_period_s: 0.02
+    target_lane: 1

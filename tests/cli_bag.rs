@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
-use riskmerge_msgs::samples::Sample;
+use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, PerceivedVehicle, Surroundings};
+use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_msgs::to_cdr;
 use riskmerge_recorder::{BagWriter, ChannelSpec, WriterOptions};
 use riskmerge_risk_assessment::RiskConfig;
@@ -16,6 +16,30 @@ fn scratch(tag: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+/// A plausible `Surroundings` (the risk stage checks its input): the AV in the merge lane
+/// with a lead and a lag in the target lane, varying with `k`.
+fn surroundings(k: u32) -> Surroundings {
+    let k = f64::from(k);
+    let vehicle = |gap_m: f64, speed_mps: f64| PerceivedVehicle {
+        present: true,
+        gap_m,
+        speed_mps,
+        length_m: 4.75,
+        ..PerceivedVehicle::default()
+    };
+    Surroundings {
+        header: Header {
+            frame_id: "base_link".to_owned(),
+            ..Header::default()
+        },
+        lane_index: 0,
+        ego_speed_mps: 20.0 + k,
+        lead: vehicle(12.0 + 3.0 * k, 24.0 - k),
+        lag: vehicle(8.0 + 2.0 * k, 26.0),
+        ..Surroundings::default()
+    }
 }
 
 fn riskmerge(args: &[&str]) -> std::process::Output {
@@ -47,7 +71,7 @@ fn rerisk_finds_the_one_changed_posterior() {
         .unwrap();
     let mut n = 0u64;
     for k in 0..6u32 {
-        let mut s = Surroundings::sample(k);
+        let mut s = surroundings(k);
         s.header.stamp.sec = 100 + k as i32;
         s.header.stamp.nanosec = 0;
         let Ok(mut m): Result<MergeRisk, _> = stage.step(&s) else {

@@ -16,8 +16,11 @@ pub mod risk_csv;
 pub mod ros_args;
 pub mod traci_codec;
 
+/// A target's body: it takes the fuzzer's bytes and panics only on a bug.
+pub type Body = fn(&[u8]);
+
 /// Every target: its name (the directory under `fuzz/corpus` and `fuzz/artifacts`) and body.
-pub const TARGETS: [(&str, fn(&[u8])); 8] = [
+pub const TARGETS: [(&str, Body); 8] = [
     ("cdr_decode", cdr_decode::run),
     ("mcap_reader", mcap_reader::run),
     ("msg_parse", msg_parse::run),

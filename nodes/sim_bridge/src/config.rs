@@ -205,22 +205,13 @@ impl ScenarioConfig {
 /// The traffic detectors of both scenarios (only the one matching `kind` is used). The road
 /// itself (lanes, widths, merge lane, length, speed limit) is the map
 /// (`riskmerge_map::MapConfig`, parameters `map.*`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RoadConfig {
     /// Merge scenario.
     pub merge: MergeRoadConfig,
     /// Lane-change scenario.
     pub lane_change: LaneChangeRoadConfig,
-}
-
-impl Default for RoadConfig {
-    fn default() -> Self {
-        RoadConfig {
-            merge: MergeRoadConfig::default(),
-            lane_change: LaneChangeRoadConfig::default(),
-        }
-    }
 }
 
 /// Merge scenario detectors (x along the freeway from its upstream end).
