@@ -211,6 +211,14 @@ def talker_cycles(tmp_path: Path, name: str) -> int:
     return max(ks) + 1 if ks else 0
 
 
+def played_span(bag: Path) -> int:
+    """Receive-time span (ns) of the /risk/merge and /clock messages of `bag`."""
+    with open(mcap_file(bag), 'rb') as f:
+        times = [m.log_time for _, _, m in
+                 make_reader(f).iter_messages(topics=['/risk/merge', '/clock'])]
+    return max(times) - min(times)
+
+
 def recorded_cycles(bag: Path) -> tuple[list[int], list[int]]:
     decoded = decode_with_mcap_ros2(mcap_file(bag))
     merge = [m.cycle for m in decoded.get('/risk/merge', [])]
@@ -427,7 +435,9 @@ def test_play_republishes_with_timing_and_qos(tmp_path: Path) -> None:
     infos = [json.loads(subprocess.run([riskmerge, 'bag', 'info', '--json', tmp_path / n],
                                        check=True, capture_output=True, text=True).stdout)
              for n in ('orig', 'replay')]
-    ratio = infos[1]['duration_ns'] / infos[0]['duration_ns']
+    # The timing of the played topics only: each bag also holds its recorder's own
+    # /diagnostics, which span the recorder's whole life, not the replay.
+    ratio = played_span(tmp_path / 'replay') / played_span(tmp_path / 'orig')
     assert 0.4 < ratio < 0.6, ratio
     assert all(t['reliable'] for t in infos[1]['topics'])
 
