@@ -1,46 +1,83 @@
-# Parameters of the controller node (crate riskmerge_control, struct ControllerConfig).
-# The shipped values equal ControllerConfig::default() (METHOD.md §5, §6; a test checks this).
-# SI units throughout.
+# Parameters `controller` (riskmerge_control::config::ControllerConfig), generated from
+# ControllerConfig::default(). Do not edit: change the Rust default or doc comment and
+# regenerate (a test fails when this file differs):
+#   cargo run --quiet -- params gen
+# The whole controller configuration.
 controller:
   ros__parameters:
-    vehicle:                      # the AV's geometry (METHOD §6 [choice])
-      lf: 1.4                     # m, centre of gravity to front axle
-      lr: 1.4                     # m, centre of gravity to rear axle
-      length: 5.0                 # m
-      width: 2.0                  # m
-    idm:                          # longitudinal control (METHOD §5, Eq. 3-12/3-13)
-      v0: 29.166666666666664      # m/s, desired speed = the 105 km/h limit
-      s0: 2.0                     # m, minimum gap
-      time_headway: 1.5           # s
-      a_max: 4.73                 # m/s², maximum acceleration; upper output clamp
-      b_comf: 1.7                 # m/s², comfortable deceleration
-      delta: 4.0                  # acceleration exponent
-      max_decel: 8.0              # m/s², physical braking limit; lower output clamp is -max_decel
-      invalid_input_decel: 1.7    # m/s², braking commanded on non-finite input
-      lane_end_stop_margin: 12.0  # m, stop this far before the end of a lane that ends [choice:
-                                  #    beyond the planner's merge.feasibility.min_lane_left_m, so a
-                                  #    merge is still possible from standstill]
-    mpc:                          # lateral control (METHOD §6, Eq. 3-14 to 3-17)
-      horizon_steps: 50           # steps (h = 1 s)
-      dt: 0.02                    # s
-      w_cross_track: 1.0          # w1, on (y - y_ref)²
-      w_heading_rate: 10.0        # w2, on (ψ_i - ψ_{i-1})²
-      w_steering_rate: 10.0       # w3, on (δ_i - δ_{i-1})²
-      max_steering: 0.25          # rad, |δ| bound
-      max_sqp_iterations: 2       # linearisations (QPs) per control step (>= 1)
-      sqp_tolerance: 0.0001       # rad, SQP stops when the steering sequence moves less than this
-      solver_tolerance: 0.000001  # Clarabel gap/feasibility tolerance (abs and rel)
-      solver_max_iterations: 50   # Clarabel iteration limit
-      warm_start: true            # linearise about the previous solution shifted by one step
-    cut_in:                       # defensive speed next to a merge lane [choice: not in METHOD]
-      enabled: true               # limit the speed for the nearest vehicle ahead in the merge lane
-      reaction_s: 2.0             # s: its pull-out until the AV brakes (perception places a car
-                                  #    pulling out from standstill in the AV's lane about 2 s later)
-      brake_decel_mps2: 6.0       # m/s²: braking the AV then applies (<= idm.max_decel)
-      min_gap_m: 2.0              # m: gap left once the AV stopped closing
-      time_constant_s: 1.0        # s: approach to the speed limit
-    fail_safe:                    # missing or stale input (controller stage) [choice]
-      planner_timeout_s: 0.1      # s (node clock): a planner state older than this is stale (safe
-                                  #    state: keep the lane, decelerate); in real time, no
-                                  #    surroundings for this long is perception silent (hold)
-      safe_decel_mps2: 1.7        # m/s², deceleration of the safe state and the hold command
+    # Vehicle geometry.
+    vehicle:
+      # Distance from the centre of gravity to the front axle (m).
+      lf: 1.4
+      # Distance from the centre of gravity to the rear axle (m).
+      lr: 1.4
+      # Overall length (m).
+      length: 5.0
+      # Overall width (m).
+      width: 2.0
+    # Longitudinal controller.
+    idm:
+      # Desired speed v0 (m/s): the 105 km/h limit.
+      v0: 29.166666666666664
+      # Minimum gap s0 (m).
+      s0: 2.0
+      # Time headway T (s).
+      time_headway: 1.5
+      # Maximum acceleration a (m/s²); also the upper output clamp.
+      a_max: 4.73
+      # Comfortable deceleration b (m/s², positive).
+      b_comf: 1.7
+      # Acceleration exponent δ.
+      delta: 4.0
+      # Physical braking limit (m/s², positive): the lower output clamp.
+      max_decel: 8.0
+      # Deceleration commanded when an input is non-finite (m/s², positive).
+      invalid_input_decel: 1.7
+      # Where the AV stops before the end of a lane that ends (m): the virtual standstill
+      # vehicle is placed so that IDM's standstill gap s0 ends this far before the lane end.
+      lane_end_stop_margin: 12.0
+    # Lateral controller.
+    mpc:
+      # Horizon length N (steps).
+      horizon_steps: 50
+      # Step length (s).
+      dt: 0.02
+      # w1, cross-track error weight.
+      w_cross_track: 1.0
+      # w2, heading change weight.
+      w_heading_rate: 10.0
+      # w3, steering change weight.
+      w_steering_rate: 10.0
+      # Steering bound |δ| ≤ max_steering (rad).
+      max_steering: 0.25
+      # SQP iterations (re-linearisations) per control step, at least 1.
+      max_sqp_iterations: 2
+      # SQP convergence: max |Δu| between iterations (rad).
+      sqp_tolerance: 0.0001
+      # Clarabel gap and feasibility tolerance (absolute and relative).
+      solver_tolerance: 1.0e-6
+      # Clarabel iteration limit.
+      solver_max_iterations: 50
+      # Linearise about the previous solution shifted by one step (true) or about holding the
+      # previous steering (false).
+      warm_start: true
+    # Defensive speed next to a merge lane (`crate::cut_in`).
+    cut_in:
+      # Whether the AV limits its speed for a vehicle ahead in the merge lane.
+      enabled: true
+      # Time from the vehicle's pull-out until the AV brakes (s, >= 0).
+      reaction_s: 2.0
+      # Braking the AV then applies (m/s², > 0, at most `idm.max_decel`).
+      brake_decel_mps2: 6.0
+      # Gap left behind the vehicle once stopped closing (m, >= 0).
+      min_gap_m: 2.0
+      # Time constant of the approach to the speed limit (s, > 0).
+      time_constant_s: 1.0
+    # Missing or stale input (`crate::stage`).
+    fail_safe:
+      # A planner state older than this at the node's clock is stale, and so are the
+      # surroundings in real time when none came for this long (s, node clock).
+      planner_timeout_s: 0.1
+      # Deceleration of the safe state and of the hold command (m/s², positive; comfortable
+      # braking).
+      safe_decel_mps2: 1.7

@@ -1,11 +1,17 @@
-# Shared parameters of the riskmerge node suite (crate riskmerge_node, struct SuiteParams;
-# values here equal SuiteParams::default(), a test checks it). Every suite node
-# (sim_bridge, perception, risk_assessment, planner, controller) reads the `suite.*` group and
-# `use_sim_time`; the launch scripts pass this file to each of them before the node's own
-# file. Everything a single node needs is in that node's own section, not here.
+# Parameters `/**` (riskmerge_node::params::SuiteParams), generated from SuiteParams::default().
+# Do not edit: change the Rust default or doc comment and regenerate (a test fails when this
+# file differs):
+#   cargo run --quiet -- params gen
+# The `suite.*` parameters shared by every node (under `/**`).
 /**:
   ros__parameters:
-    use_sim_time: true          # node time = /clock (published by sim_bridge)
+    # Node time = /clock (published by sim_bridge); the launch scripts pass this file to every
+    # node.
+    use_sim_time: true
+    # The `suite.*` parameters shared by every node (under `/**`).
     suite:
-      clock_mode: lockstep      # lockstep | realtime
-      rate_hz: 50.0             # realtime: simulation / control rate (Hz)
+      # `lockstep` or `realtime`. Allowed: one of lockstep | realtime.
+      clock_mode: "lockstep"
+      # Real-time step rate (Hz): sim_bridge's step rate, the controller's hold period. Allowed:
+      # [1, 1000].
+      rate_hz: 50.0

@@ -34,6 +34,8 @@ enum Cmd {
     Bag(cmd::bag::BagArgs),
     /// Soak: the merge experiment over many seeds with randomised conditions.
     Soak(cmd::soak::SoakArgs),
+    /// Generated parameter files, JSON schemas and README tables: gen | check.
+    Params(cmd::params::ParamsArgs),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
         Cmd::Gaps(args) => cmd::gaps::run(args),
         Cmd::Bag(args) => cmd::bag::run(args),
         Cmd::Soak(args) => cmd::soak::run(args),
+        Cmd::Params(args) => cmd::params::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

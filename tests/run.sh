@@ -31,6 +31,8 @@ step "soak subset: 500 randomised seeds, risk strategy (riskmerge soak, in-proce
 # does any error of the soak itself (docs/experiments/soak/README.md has the 10,000 seeds).
 soak_dir=$(mktemp -d)
 "$target_dir/debug/riskmerge" soak --seeds 500 --strategy risk --fail-on-collision --out "$soak_dir"
+# ... and every row equals the committed full soak's (behaviour unchanged).
+python3 tests/soak_matches_committed.py "$soak_dir/runs.csv"
 rm -rf "$soak_dir"
 
 step "pytest tests/python"

@@ -4,6 +4,7 @@ pub mod bag;
 pub mod experiment;
 pub mod fit;
 pub mod gaps;
+pub mod params;
 pub mod risk;
 pub mod run;
 pub mod soak;

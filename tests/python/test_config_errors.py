@@ -26,7 +26,7 @@ CASES = {
     "sim_bridge": (["yielding_share"], "1.5", "in [0, 1]"),
     "perception": (["ego_length_m"], "50.0", "[1, 30]"),
     "risk_assessment": (["merge", "threshold"], "1.5", "[0, 1]"),
-    "planner": (["decision_period_s"], "-0.2", "> 0"),
+    "planner": (["decision_period_s"], "-0.2", "(0, inf)"),
     "controller": (["idm", "s0"], "-2.0", ">= 0"),
     "recorder": (["chunk_interval_s"], "-1.0", "(0, 3600)"),
 }

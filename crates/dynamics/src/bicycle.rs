@@ -8,11 +8,12 @@
 //! overhangs) is also the centre of the footprint. Speed is kept ≥ 0 (no reversing): the
 //! longitudinal part integrates with [`crate::idm::integrate`]'s stopping rule.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Vehicle geometry. [`Default`] gives METHOD.md §6's **[choice]**: l_f = l_r = 1.4 m,
 /// length 5 m, width 2 m.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BicycleParams {
     /// Distance from the centre of gravity to the front axle (m).

@@ -7,10 +7,11 @@
 //! with `v` the own speed, `Δv = v − v_leader` the approach rate and `s` the bumper-to-bumper
 //! gap to the leader.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// IDM parameters. [`Default`] gives the values of METHOD.md §5 (the dissertation's AV).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct IdmParams {
     /// Desired speed v0 (m/s).

@@ -7,11 +7,11 @@
 //! the DDS node suite exchanges, in lockstep at the simulator's 0.02 s step:
 //!
 //! backend → [`source`] (`Surroundings`) → `riskmerge_risk_assessment::stage` (`MergeRisk`) →
-//! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → [`controller`]
+//! `riskmerge_planner::stage` (`PlannerState`, `ManeuverEvent`) → `riskmerge_control::stage`
 //! (`AckermannDriveStamped`) → backend.
 //!
 //! One run — [`spec`], [`run`], [`monitor`], [`observe`], [`metrics`], [`calibration`],
-//! [`source`], [`controller`], [`perturb`] — is `riskmerge_run`'s (re-exported here); this
+//! [`source`], [`perturb`] — is `riskmerge_run`'s (re-exported here); this
 //! crate is the harness around many of them:
 //! - [`parallel`]: all runs on worker threads; [`result`]: aggregates, `summary.json`;
 //! - [`report`] and [`plots`]: `report.md` and the PNG figures; [`output`] writes them;

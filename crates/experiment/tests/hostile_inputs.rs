@@ -10,7 +10,8 @@ use riskmerge_experiment::run::Stack;
 use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_planner::PlannerConfig;
-use riskmerge_planner::stage::{PlannerStage, StageConfig};
+use riskmerge_planner::node_params::PlannerNodeParams;
+use riskmerge_planner::stage::PlannerStage;
 use riskmerge_risk_assessment::stage::RiskStage;
 use riskmerge_risk_assessment::{RiskConfig, RiskError};
 use serde_json::Value;
@@ -122,7 +123,11 @@ fn the_runner_rejects_what_the_dds_boundary_rejects() {
     let stack = || {
         Stack::from_stages(
             RiskStage::new(RiskConfig::default()).expect("risk"),
-            PlannerStage::new(PlannerConfig::default(), StageConfig::default()).expect("planner"),
+            PlannerStage::new(
+                PlannerConfig::default(),
+                PlannerNodeParams::default().stage_config(),
+            )
+            .expect("planner"),
             ControllerStage::new(&ControllerConfig::default(), 3.7).expect("controller"),
         )
     };

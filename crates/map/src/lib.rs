@@ -5,8 +5,8 @@
 //! controller: the `map.*` parameter group, shipped as `config/map/merge.param.yaml` and
 //! `config/map/lane_change.param.yaml` under `/**` (so every node that reads a map sees the
 //! same entries). Those files are generated from [`MapConfig::merge`] and
-//! [`MapConfig::lane_change`] (`cargo run -p riskmerge_map --example write_map_params`) and a
-//! test checks they agree.
+//! [`MapConfig::lane_change`] by `riskmerge params gen` (the drift test
+//! `tests/params_generated.rs` fails when they differ).
 //!
 //! Loading: a node's merged parameter set holds `map.*` keys beside its own; the loader
 //! takes them out with [`MapConfig::take_from`] before deserialising the node's config
@@ -17,6 +17,7 @@
 use std::path::Path;
 
 use riskmerge_params::{Checker, NodeConfig, ParamError, ParamFile, ParamSet, Range, from_params};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The name of the parameter group (`map.lane_width_m`, ...).
@@ -31,7 +32,7 @@ pub const LANE_CHANGE_PARAM_FILE: &str = include_str!("../../../config/map/lane_
 /// `x ∈ [0, length_m]`; with a merge lane (lane 0), lane 0 exists only for
 /// `x ∈ [ramp_start_x_m, merge_end_x_m]` and vehicles may leave it for lane 1 from
 /// `merge_start_x_m` on; `merge_end_x_m` is a hard end.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MapConfig {
     /// Lane width (m).
@@ -324,27 +325,11 @@ fn renamed(e: ParamError, node: &str) -> ParamError {
     }
 }
 
-/// The header of the shipped map files (the generator writes it).
-pub fn param_file_header(scenario: &str, constructor: &str) -> String {
-    format!(
-        "# The {scenario} scenario's road (riskmerge_map::MapConfig::{constructor}), read by \
-         sim_bridge,\n# perception and the controller. Units: m, m/s. Generated from the Rust \
-         constructors (the one source):\n#   cargo run -p riskmerge_map --example \
-         write_map_params\n# (tests/shipped.rs checks this file equals them).\n"
-    )
-}
+/// The map as `riskmerge params gen` documents it: the group `map.*` of the `/**` entry.
+impl NodeConfig for MapConfig {
+    const NODE_NAME: &'static str = GROUP;
 
-/// The full text of both shipped map files: `(file name under config/map/, text)`.
-pub fn shipped_files() -> Result<[(&'static str, String); 2], ParamError> {
-    Ok([
-        (
-            "merge.param.yaml",
-            param_file_header("merge", "merge") + &MapConfig::merge().to_param_yaml()?,
-        ),
-        (
-            "lane_change.param.yaml",
-            param_file_header("lane-change", "lane_change")
-                + &MapConfig::lane_change().to_param_yaml()?,
-        ),
-    ])
+    fn validate(&self, c: &mut Checker) {
+        MapConfig::validate(self, c);
+    }
 }

@@ -1,18 +1,12 @@
-//! The shipped map files equal the constructors; loading, errors and the lane helpers.
+//! The shipped map files load as the constructors; loading, errors and the lane helpers.
 
 use riskmerge_map::{LANE_CHANGE_PARAM_FILE, MERGE_PARAM_FILE, MapConfig};
 use riskmerge_params::{ParamError, ParamFile, RosArgs};
 
 #[test]
-fn shipped_files_equal_the_constructors() {
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../config/map");
-    for (name, text) in riskmerge_map::shipped_files().unwrap() {
-        let on_disk = std::fs::read_to_string(format!("{dir}/{name}")).unwrap();
-        assert_eq!(
-            on_disk, text,
-            "config/map/{name} drifted: cargo run -p riskmerge_map --example write_map_params"
-        );
-    }
+fn shipped_files_load_as_the_constructors() {
+    // The files are generated (`riskmerge params gen`, checked by tests/params_generated.rs);
+    // here: what the nodes read from them is the constructors' road.
     assert_eq!(
         MapConfig::parse(MERGE_PARAM_FILE, "merge.param.yaml").unwrap(),
         MapConfig::merge()

@@ -21,7 +21,7 @@ use riskmerge_ros::NodeHandle;
 use serde::{Deserialize, Serialize};
 
 /// How simulated time advances.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ClockMode {
     /// A step advances when the controller answered it (deterministic, as fast as possible).
@@ -31,7 +31,7 @@ pub enum ClockMode {
 }
 
 /// The `suite.*` parameters shared by every node (under `/**`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SuiteParams {
     /// `lockstep` or `realtime`.
@@ -183,9 +183,8 @@ pub fn load_extra<C: NodeConfig, X: NodeConfig + Default>(
     defaults: (&str, &str),
 ) -> Result<(Loaded<C>, X), ParamError> {
     let mut set = merged(ros_args, fqn, name, C::NODE_NAME, defaults, C::TAG_KEY)?;
-    let text = generated_defaults::<X>()?;
-    let mut extra = ParamFile::parse(&text, &format!("<{}::default()>", X::NODE_NAME))?
-        .params_for(&format!("/{}", X::NODE_NAME));
+    let (text, text_name) = shipped_defaults::<X>()?;
+    let mut extra = ParamFile::parse(&text, &text_name)?.params_for(&format!("/{}", X::NODE_NAME));
     let first = |k: &str| k.split('.').next().unwrap_or(k).to_owned();
     let tops: Vec<String> = extra.iter().map(|(k, _)| first(k)).collect();
     let mine: Vec<String> = set
@@ -235,10 +234,20 @@ fn split<C: NodeConfig, S: NodeConfig>(
     })
 }
 
-/// Shipped defaults of a config without a parameter file of its own, as parameter-file
-/// text (generated from `C::default()`).
+/// Shipped defaults of config `C` as parameter-file text, generated from `C::default()`
+/// (the one rule: every node's defaults are its Rust `Default`).
 pub fn generated_defaults<C: NodeConfig + Default>() -> Result<String, ParamError> {
-    riskmerge_params::to_param_yaml(C::NODE_NAME, &C::default())
+    riskmerge_params::default_param_text::<C>()
+}
+
+/// Shipped defaults of config `C` as the `defaults` argument of [`load`], [`load_for`]
+/// and [`load_extra`]: the parameter-file text of `C::default()` and its name
+/// ([`riskmerge_params::defaults_name`]). Every binary loads its defaults this way.
+pub fn shipped_defaults<C: NodeConfig + Default>() -> Result<(String, String), ParamError> {
+    Ok((
+        riskmerge_params::default_param_text::<C>()?,
+        riskmerge_params::defaults_name::<C>(),
+    ))
 }
 
 /// Marks a value as set on the command line (for overrides built in code).

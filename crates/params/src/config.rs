@@ -104,6 +104,26 @@ pub fn from_params<C: NodeConfig>(set: &ParamSet) -> Result<C, ParamError> {
     }
 }
 
+/// Parse one complete parameter file's text (`name` names it in messages) and read the
+/// entries for `/<C::NODE_NAME>` into the config.
+pub fn from_param_text<C: NodeConfig>(text: &str, name: &str) -> Result<C, ParamError> {
+    let set = ParamFile::parse(text, name)?.params_for(&format!("/{}", C::NODE_NAME));
+    from_params(&set)
+}
+
+/// The name under which [`default_param_text`] is reported in messages (`<defaults of
+/// risk_assessment>`): a value that no file or `-p` changed comes from there.
+pub fn defaults_name<C: NodeConfig>() -> String {
+    format!("<defaults of {}>", C::NODE_NAME)
+}
+
+/// The shipped defaults of a node as parameter-file text, written from `C::default()`:
+/// every node's first parameter layer (the one rule: the Rust `Default` is the single
+/// source; `config/<node>.param.yaml` is generated from it).
+pub fn default_param_text<C: NodeConfig + Default>() -> Result<String, ParamError> {
+    crate::ser::to_param_yaml(C::NODE_NAME, &C::default())
+}
+
 /// Load a node's config the usual way: `defaults` (the text and name of the shipped
 /// parameter file, if any), then each file in order, then the overrides that name no
 /// other node; each layer replaces the earlier values key by key (tagged groups whole),

@@ -19,6 +19,14 @@
 //!   config with serde (unknown keys are errors when the struct says
 //!   `deny_unknown_fields`) and validate ranges.
 //! - [`to_param_yaml`]: write a typed config back as parameter-file YAML that round-trips.
+//! - [`doc`]: from one config type (serde + `schemars::JsonSchema` doc comments + its
+//!   `validate` ranges), generate the shipped parameter file, the JSON schema and the README
+//!   parameter table, and check the committed copies ([`doc::REGENERATE`]).
+//!
+//! One rule for defaults: a node's Rust `Default` is the single source of its defaults.
+//! Every node loads them as its first layer ([`default_param_text`]); the shipped
+//! `config/<node>.param.yaml`, `schema/<node>.schema.json` and README table are generated
+//! from it and a test fails when a committed copy drifts.
 //!
 //! Merging rule (as rcl): sources are applied in order and a later value replaces an
 //! earlier one key by key. [`ParamSet::merge_tagged`] additionally replaces a whole group
@@ -28,6 +36,7 @@
 
 mod config;
 mod de;
+pub mod doc;
 mod error;
 mod file;
 mod rosargs;
@@ -37,11 +46,13 @@ mod validate;
 mod value;
 mod yaml;
 
-pub use config::{NodeConfig, from_params, load_node_config};
+pub use config::{
+    NodeConfig, default_param_text, defaults_name, from_param_text, from_params, load_node_config,
+};
 pub use error::ParamError;
 pub use file::{NodeEntry, ParamFile, node_pattern_matches};
 pub use rosargs::{LogLevel, ParamOverride, ParamSource, Remap, RosArgs};
 pub use ser::to_param_yaml;
 pub use set::{Param, ParamSet};
-pub use validate::{Checker, Range, Violation};
+pub use validate::{Allowed, Checker, Noted, Range, Violation};
 pub use value::{Origin, ParamValue};

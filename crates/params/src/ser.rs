@@ -365,7 +365,7 @@ impl ser::Serializer for Ser {
     }
 }
 
-fn yaml_key(k: &str) -> String {
+pub(crate) fn yaml_key(k: &str) -> String {
     let plain = !k.is_empty()
         && k.bytes()
             .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'_' | b'-' | b'/' | b'*'))
@@ -406,5 +406,40 @@ pub fn to_param_yaml<C: Serialize + ?Sized>(node: &str, config: &C) -> Result<St
     };
     let mut out = format!("{}:\n  ros__parameters:\n", yaml_key(node));
     emit(&mut out, &items, 4);
+    Ok(out)
+}
+
+fn collect(out: &mut Vec<(String, ParamValue)>, prefix: &str, items: Vec<(String, W)>) {
+    for (k, w) in items {
+        let key = if prefix.is_empty() {
+            k
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match w {
+            W::Skip => {}
+            W::Leaf(v) => out.push((key, v)),
+            W::Group(inner) => collect(out, &key, inner),
+        }
+    }
+}
+
+/// The parameters of a config as full dotted names and values, in declaration order
+/// (what [`to_param_yaml`] writes, flattened; `None` fields are omitted).
+pub(crate) fn leaves<C: Serialize + ?Sized>(
+    config: &C,
+) -> Result<Vec<(String, ParamValue)>, ParamError> {
+    let tree = config.serialize(Ser).map_err(|e| ParamError::Write {
+        key: e.key,
+        msg: e.msg,
+    })?;
+    let W::Group(items) = tree else {
+        return Err(ParamError::Write {
+            key: String::new(),
+            msg: "a config must be a struct or map".into(),
+        });
+    };
+    let mut out = Vec::new();
+    collect(&mut out, "", items);
     Ok(out)
 }

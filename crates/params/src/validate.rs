@@ -102,18 +102,60 @@ pub struct Violation {
     pub allowed: String,
 }
 
+/// What a config's validation allows for one key, as noted by a recording [`Checker`]
+/// (the generator turns these into the schema's `minimum`/`maximum` and the README's
+/// range column, so a range is written only in `validate`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Allowed {
+    /// [`Checker::range`]: an interval.
+    Range(Range),
+    /// [`Checker::rule`]: a rule in words.
+    Rule(String),
+}
+
+/// One check a recording [`Checker`] saw, whether or not it passed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Noted {
+    /// Full dotted key.
+    pub key: String,
+    /// What the check allows.
+    pub allowed: Allowed,
+}
+
 /// Collects violations while a config checks its fields; keys are joined under the
-/// current group prefix.
+/// current group prefix. A [`Checker::recording`] checker also notes every check it sees.
 #[derive(Debug, Default)]
 pub struct Checker {
     prefix: Vec<String>,
     violations: Vec<Violation>,
+    notes: Option<Vec<Noted>>,
 }
 
 impl Checker {
     /// A checker with no violations.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A checker that also notes every check, passed or not ([`Checker::notes`]).
+    pub fn recording() -> Self {
+        Self {
+            notes: Some(Vec::new()),
+            ..Self::default()
+        }
+    }
+
+    /// The checks noted by a [`Checker::recording`] checker, in check order (empty for a
+    /// plain checker).
+    pub fn notes(&self) -> &[Noted] {
+        self.notes.as_deref().unwrap_or(&[])
+    }
+
+    fn note(&mut self, key: &str, allowed: Allowed) {
+        let key = self.full(key);
+        if let Some(n) = self.notes.as_mut() {
+            n.push(Noted { key, allowed });
+        }
     }
 
     fn full(&self, key: &str) -> String {
@@ -131,6 +173,7 @@ impl Checker {
 
     /// Require `value` to lie in `range`.
     pub fn range(&mut self, key: &str, value: f64, range: Range) {
+        self.note(key, Allowed::Range(range));
         if !range.contains(value) {
             let key = self.full(key);
             self.violations.push(Violation {
@@ -143,6 +186,7 @@ impl Checker {
 
     /// Record a violation when `ok` is false; `allowed` describes the rule.
     pub fn rule(&mut self, key: &str, value: impl fmt::Display, ok: bool, allowed: &str) {
+        self.note(key, Allowed::Rule(allowed.to_owned()));
         if !ok {
             let key = self.full(key);
             self.violations.push(Violation {
@@ -188,6 +232,7 @@ mod tests {
         });
         c.rule("order", "3 > 2", false, "min < max");
         c.range("ok", 0.5, Range::unit());
+        assert!(c.notes().is_empty(), "a plain checker notes nothing");
         assert_eq!(
             c.violations(),
             [
@@ -203,5 +248,31 @@ mod tests {
                 },
             ]
         );
+    }
+
+    #[test]
+    fn a_recording_checker_notes_passed_and_failed_checks() {
+        let mut c = Checker::recording();
+        c.group("g", |c| c.range("x", 0.5, Range::unit()));
+        c.range("y", -1.0, Range::positive());
+        c.rule("z", 1, true, "below w");
+        assert_eq!(
+            c.notes(),
+            [
+                Noted {
+                    key: "g.x".into(),
+                    allowed: Allowed::Range(Range::unit())
+                },
+                Noted {
+                    key: "y".into(),
+                    allowed: Allowed::Range(Range::positive())
+                },
+                Noted {
+                    key: "z".into(),
+                    allowed: Allowed::Rule("below w".into())
+                },
+            ]
+        );
+        assert_eq!(c.violations().len(), 1);
     }
 }

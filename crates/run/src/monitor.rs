@@ -24,7 +24,7 @@ use crate::spec::ExperimentConfig;
 use crate::spec::{Evaluation, RunSpec, scenario_name};
 
 /// What a [`RunMonitor`] measures with (METHOD §9).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct MonitorConfig {
     /// TTC threshold τ of TET/TIT in the merge (s); the risk node's `merge.tau`.

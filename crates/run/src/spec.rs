@@ -5,10 +5,13 @@ use riskmerge_planner::PlannerConfig;
 use riskmerge_risk_assessment::RiskConfig;
 use riskmerge_sim_bridge::sumo::SumoConfig;
 use riskmerge_sim_bridge::{BackendKind, Condition, ScenarioKind};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// A decision strategy of either scenario (4.1.2, 4.2.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize, JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Strategy {
     /// Risk-based (merge: posteriors < 0.5; lane change: two-stage risk minimisation).
@@ -72,7 +75,7 @@ pub fn condition_rank(c: Condition) -> u8 {
 }
 
 /// Where the risk and planner stages get their `Surroundings` from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum PerceptionKind {
     /// Built exactly from the simulator's ground truth ([`crate::source::GroundTruth`]).
@@ -133,7 +136,8 @@ pub struct ExperimentConfig {
     pub max_run_s: Option<f64>,
     /// The run's end rule and speed windows ([`Evaluation`]).
     pub evaluation: Evaluation,
-    /// Length assumed for perceived vehicles (not on the wire) (m).
+    /// Length assumed for perceived vehicles (not on the wire) (m); default the planner
+    /// node's `neighbour_length_m`.
     pub neighbour_length_m: f64,
     /// Critical gaps: simulated time of human merges recorded per condition (s).
     pub calibration_s: f64,
@@ -153,7 +157,8 @@ impl Default for ExperimentConfig {
             warm_up_s: None,
             max_run_s: None,
             evaluation: Evaluation::default(),
-            neighbour_length_m: 5.0,
+            neighbour_length_m: riskmerge_planner::node_params::PlannerNodeParams::default()
+                .neighbour_length_m,
             calibration_s: 900.0,
             calibration_seed: 20_210_000,
         }

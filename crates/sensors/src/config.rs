@@ -5,6 +5,7 @@
 //! y left, z up. A sensor's mount is its position and yaw in that frame.
 
 use riskmerge_params::{Checker, NodeConfig, Range};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Default AV length and width (m), as `riskmerge_dynamics::bicycle::BicycleParams`.
@@ -12,7 +13,7 @@ const AV_LENGTH: f64 = 5.0;
 const AV_WIDTH: f64 = 2.0;
 
 /// Pose of a sensor in the AV frame.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Mount {
     /// Position x (m, forward of the AV centre).
@@ -24,7 +25,7 @@ pub struct Mount {
 }
 
 /// Geodetic anchor of the road frame (WGS84) used by the GPS and by perception.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GeoOrigin {
     /// Latitude of the road frame's origin (x = 0, y = 0) (degrees, north positive).
@@ -51,7 +52,7 @@ impl Default for GeoOrigin {
 }
 
 /// One side-looking lane-marking camera.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CameraConfig {
     /// Whether the camera publishes at all.
@@ -91,7 +92,7 @@ impl CameraConfig {
 }
 
 /// Noise and detection model of one radar.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RadarConfig {
     /// Whether the radar publishes at all.
@@ -150,7 +151,7 @@ impl RadarConfig {
 }
 
 /// The four radars.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RadarSet {
     /// Forward-looking long-range radar.
@@ -198,7 +199,7 @@ impl Default for RadarSet {
 }
 
 /// The GPS receiver (antenna at the AV centre).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GpsConfig {
     /// Whether the receiver publishes.
@@ -236,7 +237,7 @@ impl Default for GpsConfig {
 
 /// Wheel odometry: speed along the AV's heading and yaw rate
 /// (`geometry_msgs/TwistStamped`, frame `base_link`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OdometryConfig {
     /// Whether it publishes.
@@ -271,7 +272,7 @@ impl Default for OdometryConfig {
 
 /// Every sensor of the AV (METHOD.md §10: two cameras, four radars, one GPS; plus wheel
 /// odometry for the AV's own speed).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct SensorsConfig {
     /// Left lane-marking camera.

@@ -1,5 +1,5 @@
-//! `config/sensors.param.yaml` must be exactly the defaults of `SensorsConfig`, load through
-//! `riskmerge_params`, and a bad value must be reported with its key and range.
+//! `config/sensors.param.yaml` (generated from `SensorsConfig::default()`, `cargo run --
+//! params gen`) loads to the defaults, and a bad value is reported with its key and range.
 
 use riskmerge_params::{ParamOverride, load_node_config};
 use riskmerge_sensors::{SensorsConfig, first_violation};
@@ -10,19 +10,7 @@ const PATH: &str = concat!(
 );
 
 #[test]
-fn param_file_matches_defaults() {
-    let text = std::fs::read_to_string(PATH).unwrap_or_else(|e| panic!("{PATH}: {e}"));
-    let body: String = text
-        .lines()
-        .filter(|l| !l.trim_start().starts_with('#'))
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let want = riskmerge_params::to_param_yaml("sensors", &SensorsConfig::default())
-        .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(
-        body, want,
-        "regenerate with `cargo run -p riskmerge_sensors --example write_sensors_params`"
-    );
+fn param_file_loads_to_the_defaults() {
     let (cfg, _) = load_node_config::<SensorsConfig, _>(None, &[PATH], &[]).expect("loads");
     assert_eq!(cfg, SensorsConfig::default());
 }

@@ -18,8 +18,11 @@ pub const MAX_DISTANCE_M: f64 = 10_000.0;
 pub const MIN_GAP_M: f64 = -5.0;
 /// Plausible speeds (m/s): slightly negative is noise around standstill.
 pub const SPEED_RANGE_MPS: (f64, f64) = (-1.0, 100.0);
-/// Largest plausible |acceleration| (m/s²).
-pub const MAX_ACCEL_MPS2: f64 = 20.0;
+/// Largest plausible |acceleration| (m/s²): 10 g, far beyond any road vehicle (≈ 1 g) but
+/// wide enough for a tracker's transient estimate (perception's constant-acceleration
+/// filter reaches 25 m/s² for a moment after a track switch; perception saturates what it
+/// publishes to this bound, so it never publishes what the stages reject).
+pub const MAX_ACCEL_MPS2: f64 = 100.0;
 /// Largest plausible |lateral offset from the lane centre| (m).
 pub const MAX_CROSS_TRACK_M: f64 = 10.0;
 /// Largest plausible distance to the merge-lane end (m).
@@ -246,9 +249,9 @@ mod tests {
                 "ego_speed_mps = -1.5 is outside [-1, 100]",
             ),
             (
-                Box::new(|s| s.ego_accel_mps2 = 25.0),
+                Box::new(|s| s.ego_accel_mps2 = 150.0),
                 "ego_accel_mps2",
-                "ego_accel_mps2 = 25",
+                "ego_accel_mps2 = 150",
             ),
             (
                 Box::new(|s| s.lane_index = -2),

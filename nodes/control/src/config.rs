@@ -5,6 +5,7 @@
 use riskmerge_dynamics::bicycle::BicycleParams;
 use riskmerge_dynamics::idm::IdmParams;
 use riskmerge_params::{Checker, NodeConfig};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::cut_in::CutInConfig;
@@ -47,7 +48,7 @@ pub(crate) fn check(
 pub type VehicleConfig = BicycleParams;
 
 /// IDM controller parameters (METHOD §5) and output limits.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct IdmConfig {
     /// Desired speed v0 (m/s): the 105 km/h limit.
@@ -103,7 +104,7 @@ impl IdmConfig {
 }
 
 /// Lateral MPC parameters (METHOD §6).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct MpcConfig {
     /// Horizon length N (steps).
@@ -150,7 +151,7 @@ impl Default for MpcConfig {
 }
 
 /// What the controller does on missing or stale input ([`crate::stage`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FailSafeConfig {
     /// A planner state older than this at the node's clock is stale, and so are the
@@ -186,7 +187,7 @@ impl FailSafeConfig {
 }
 
 /// The whole controller configuration.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControllerConfig {
     /// Vehicle geometry.

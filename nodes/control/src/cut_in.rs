@@ -18,12 +18,13 @@
 //! beside the first, which then merges in front of it (its lag gap is open).
 
 use riskmerge_dynamics::idm::Leader;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{ConfigError, check};
 
 /// The defensive speed next to a merge lane.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct CutInConfig {
     /// Whether the AV limits its speed for a vehicle ahead in the merge lane.

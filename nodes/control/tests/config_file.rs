@@ -1,4 +1,5 @@
-//! The shipped parameter file equals the built-in defaults; bad files name the key.
+//! The shipped parameter file (generated from the defaults, `cargo run -- params gen`) loads
+//! to them; bad files name the key.
 
 use riskmerge_control::ControllerConfig;
 use riskmerge_params::load_node_config;
@@ -9,7 +10,7 @@ const FILE: &str = concat!(
 );
 
 #[test]
-fn shipped_file_equals_defaults() {
+fn shipped_file_loads_to_the_defaults() {
     let (cfg, _) = load_node_config::<ControllerConfig, _>(None, &[FILE], &[]).expect("file loads");
     assert_eq!(cfg, ControllerConfig::default());
     assert!(cfg.validate().is_ok());

@@ -10,10 +10,11 @@
 use riskmerge_params::{Checker, NodeConfig, Range};
 use riskmerge_sensors::config::check_origin;
 use riskmerge_sensors::{GeoOrigin, Mount, SensorsConfig};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// One radar as perception knows it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RadarFrame {
     /// `header.frame_id` of its messages.
@@ -28,7 +29,7 @@ pub struct RadarFrame {
 }
 
 /// The four radars.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RadarFrames {
     /// Front radar.
@@ -49,7 +50,7 @@ impl RadarFrames {
 }
 
 /// Frame ids and measurement noise of the AV's own sensors.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct EgoSensors {
     /// Left camera frame id.
@@ -76,7 +77,7 @@ pub struct EgoSensors {
 }
 
 /// Filter tuning.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FilterConfig {
     /// White-jerk spectral density of the AV's longitudinal model (m²/s⁵).
@@ -96,7 +97,7 @@ pub struct FilterConfig {
 }
 
 /// Track management.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TrackerConfig {
     /// Association gate: squared Mahalanobis distance of the position innovation
@@ -113,7 +114,7 @@ pub struct TrackerConfig {
 }
 
 /// Bad-input limits at the boundary.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InputLimits {
     /// A radar message with more tracks than this is rejected whole.
@@ -131,7 +132,7 @@ pub struct InputLimits {
 /// When a raw sensor stream counts as stale: no new message (stamp newer than the last
 /// accepted one) for more than `cycles` of its period. A stuck sensor repeating its last
 /// message (same stamp) is stale too. The periods are the sensors' nominal ones.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Freshness {
     /// Periods a stream may skip before it is stale (3: one or two lost messages are not).
@@ -147,7 +148,7 @@ pub struct Freshness {
 }
 
 /// The whole perception config.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PerceptionConfig {
     /// Geodetic anchor of the road frame (as the GPS's).

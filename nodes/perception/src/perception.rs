@@ -412,7 +412,7 @@ impl Perception {
                 frame_id: OUTPUT_FRAME_ID.to_owned(),
             },
             ego_speed_mps: finite_or_zero(e.speed),
-            ego_accel_mps2: finite_or_zero(e.accel),
+            ego_accel_mps2: crate::roles::plausible_accel(finite_or_zero(e.accel)),
             lane_index: -1,
             heading_error_rad: finite_or_zero(e.heading),
             ..Surroundings::default()

@@ -1,15 +1,14 @@
-//! The planner's typed configuration (`config/planner.param.yaml`, `planner:
-//! ros__parameters:`). The shipped file is the only place defaults are written:
-//! [`PlannerConfig::default`] parses it (embedded at build time), and every field must be
-//! present in it. [`PlannerConfig::validate`] names the key and the allowed range of the
+//! The planner's typed configuration (`planner: ros__parameters:`). The defaults are
+//! written only in [`PlannerConfig::default`]; `config/planner.param.yaml`, the schema and
+//! the README table are generated from it (`cargo run -- params gen`). [`PlannerConfig::validate`] names the key and the allowed range of the
 //! first bad value; loading through `riskmerge_params` reports where a value was set.
 
 use std::path::Path;
-use std::sync::OnceLock;
 
 use riskmerge_params::{
-    Checker, NodeConfig, ParamError, ParamFile, ParamOverride, from_params, load_node_config,
+    Checker, NodeConfig, ParamError, ParamOverride, Range, default_param_text, load_node_config,
 };
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -28,7 +27,7 @@ pub struct ConfigError {
 }
 
 /// Which FSM the planner runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Scenario {
     /// On-ramp merge (METHOD.md §7).
@@ -38,7 +37,7 @@ pub enum Scenario {
 }
 
 /// Merge decision strategy (4.1.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum MergeStrategy {
     /// Posterior lead and lag both below the risk threshold.
@@ -50,7 +49,7 @@ pub enum MergeStrategy {
 }
 
 /// Lane-change decision strategy (4.2.2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum LaneChangeStrategy {
     /// Two-stage risk minimisation (gap selection, maneuvering).
@@ -60,7 +59,7 @@ pub enum LaneChangeStrategy {
 }
 
 /// Critical lead and lag gaps of one gap-based strategy (m).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GapPair {
     /// Critical lead gap (m).
@@ -72,7 +71,7 @@ pub struct GapPair {
 /// Critical gaps: percentiles of the lead and lag gaps accepted by the simulator's human
 /// merges. The shipped values are placeholders; the experiment runner overwrites them with
 /// the percentiles it measured (and records them in its output).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CriticalGaps {
     /// 50th percentiles.
@@ -82,7 +81,7 @@ pub struct CriticalGaps {
 }
 
 /// "Settled in the target lane": all three held for `hold_s`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SettleConfig {
     /// |lateral offset from the lane centreline| below this (m).
@@ -94,7 +93,7 @@ pub struct SettleConfig {
 }
 
 /// Merge FSM settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MergeConfig {
     /// Strategy evaluated each decision cycle in State 2.
@@ -119,7 +118,7 @@ pub struct MergeConfig {
 /// lane is left ahead of the AV's front bumper. The same stopping checks apply to the
 /// vehicles in the lane beyond the target lane and to a vehicle that may be hidden upstream
 /// in the target lane, beyond what perception sees of it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FeasibilityConfig {
     /// Whether the gate applies (false = METHOD.md §7's strategies alone).
@@ -136,7 +135,7 @@ pub struct FeasibilityConfig {
 }
 
 /// What makes the AV decide to change lanes (t0): a slower front vehicle close ahead.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LaneChangeTrigger {
     /// The front vehicle is at most this far ahead (m).
@@ -148,7 +147,7 @@ pub struct LaneChangeTrigger {
 }
 
 /// Lane-change FSM settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LaneChangeConfig {
     /// Strategy.
@@ -170,7 +169,7 @@ pub struct LaneChangeConfig {
 }
 
 /// The whole planner configuration.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerConfig {
     /// Which FSM runs.
@@ -192,41 +191,141 @@ pub struct PlannerConfig {
     pub lane_change: LaneChangeConfig,
 }
 
-/// The shipped parameter file, embedded.
-pub const DEFAULT_PARAM_FILE: &str = include_str!("../../../config/planner.param.yaml");
-/// Name used for the embedded file in error messages.
-pub const DEFAULT_PARAM_FILE_NAME: &str = "config/planner.param.yaml";
+/// Name of the defaults layer in messages.
+pub const DEFAULTS_NAME: &str = "<defaults of planner>";
 
 impl Default for PlannerConfig {
-    /// The shipped defaults, parsed once from the embedded parameter file.
+    /// The shipped defaults: METHOD.md's values unless a field's doc says **[choice]**. This
+    /// is the one place they are written; `config/planner.param.yaml` is generated from it.
     fn default() -> Self {
-        static DEFAULT: OnceLock<PlannerConfig> = OnceLock::new();
-        *DEFAULT.get_or_init(|| {
-            // The shipped file is part of the build and checked by a test; failing here is
-            // a build defect, not an input error.
-            PlannerConfig::from_param_text(DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME)
-                .unwrap_or_else(|e| panic!("shipped parameter file is invalid: {e}"))
-        })
+        PlannerConfig {
+            scenario: Scenario::Merge,
+            decision_period_s: 0.2,
+            input_period_s: 0.1,
+            freshness_cycles: 3,
+            settle: SettleConfig {
+                lateral_offset_m: 0.3,
+                heading_rad: 0.03,
+                hold_s: 1.0,
+            },
+            merge: MergeConfig {
+                strategy: MergeStrategy::Risk,
+                merge_lane: 0,
+                target_lane: 1,
+                zone_length_m: 125.0,
+                critical_gaps: CriticalGaps {
+                    gap50: GapPair {
+                        lead_m: 15.0,
+                        lag_m: 15.0,
+                    },
+                    gap85: GapPair {
+                        lead_m: 35.0,
+                        lag_m: 35.0,
+                    },
+                },
+                feasibility: FeasibilityConfig {
+                    enabled: true,
+                    max_decel_mps2: 4.6,
+                    min_gap_m: 2.0,
+                    min_lane_left_m: 11.0,
+                    hidden_lag_speed_mps: 33.0,
+                },
+            },
+            lane_change: LaneChangeConfig {
+                strategy: LaneChangeStrategy::Risk,
+                origin_lane: 1,
+                target_lane: 2,
+                optimisation_period_s: 1.0,
+                risk_threshold: 0.40,
+                ttc_threshold_s: 3.0,
+                trigger: LaneChangeTrigger {
+                    front_gap_m: 60.0,
+                    speed_deficit_mps: 2.0,
+                    desired_speed_mps: 29.166666666666668,
+                },
+                problem: ProblemParams {
+                    d_min_m: 2.0,
+                    accel_min_mps2: -4.6,
+                    accel_max_mps2: 4.0,
+                    gap_horizon_s: 3.0,
+                    maneuver_horizon_s: 1.5,
+                    free_flow_speed_mps: 29.166666666666668,
+                    absent_lag_gap_m: 100.0,
+                    forbid_reversing: true,
+                },
+            },
+        }
     }
 }
 
 impl NodeConfig for PlannerConfig {
     const NODE_NAME: &'static str = "planner";
 
-    fn validate(&self, check: &mut Checker) {
-        if let Err(e) = PlannerConfig::validate(self) {
-            check.rule(&e.key, &e.value, false, &e.allowed);
-        }
+    fn validate(&self, c: &mut Checker) {
+        let (m, l, s) = (&self.merge, &self.lane_change, &self.settle);
+        let pos = Range::positive();
+        let nonneg = Range::non_negative();
+        c.range("decision_period_s", self.decision_period_s, pos);
+        c.range("input_period_s", self.input_period_s, pos);
+        let fc = f64::from(self.freshness_cycles);
+        c.range("freshness_cycles", fc, Range::closed(1.0, f64::INFINITY));
+        c.group("settle", |c| {
+            c.range("lateral_offset_m", s.lateral_offset_m, pos);
+            c.range("heading_rad", s.heading_rad, pos);
+            c.range("hold_s", s.hold_s, nonneg);
+        });
+        c.group("merge", |c| {
+            c.group("feasibility", |c| {
+                let f = &m.feasibility;
+                c.range("max_decel_mps2", f.max_decel_mps2, pos);
+                c.range("min_gap_m", f.min_gap_m, nonneg);
+                c.range("min_lane_left_m", f.min_lane_left_m, nonneg);
+                c.range("hidden_lag_speed_mps", f.hidden_lag_speed_mps, nonneg);
+            });
+            c.range("zone_length_m", m.zone_length_m, pos);
+            let differ = m.merge_lane != m.target_lane;
+            c.rule("target_lane", m.target_lane, differ, "!= merge.merge_lane");
+            c.group("critical_gaps", |c| {
+                for (name, g) in [
+                    ("gap50", &m.critical_gaps.gap50),
+                    ("gap85", &m.critical_gaps.gap85),
+                ] {
+                    c.group(name, |c| {
+                        c.range("lead_m", g.lead_m, Range::finite());
+                        c.range("lag_m", g.lag_m, Range::finite());
+                    });
+                }
+            });
+        });
+        c.group("lane_change", |c| {
+            let differ = l.origin_lane != l.target_lane;
+            c.rule(
+                "target_lane",
+                l.target_lane,
+                differ,
+                "!= lane_change.origin_lane",
+            );
+            c.range("optimisation_period_s", l.optimisation_period_s, pos);
+            c.range("risk_threshold", l.risk_threshold, Range::unit());
+            c.range("ttc_threshold_s", l.ttc_threshold_s, nonneg);
+            c.group("trigger", |c| {
+                let t = &l.trigger;
+                c.range("front_gap_m", t.front_gap_m, nonneg);
+                c.range("speed_deficit_mps", t.speed_deficit_mps, Range::finite());
+                c.range("desired_speed_mps", t.desired_speed_mps, nonneg);
+            });
+            let reason = l.problem.invalid_reason();
+            c.rule(
+                "problem",
+                reason.as_deref().unwrap_or("ok"),
+                reason.is_none(),
+                "finite, bounds ordered, horizons and gaps >= 0",
+            );
+        });
     }
 }
 
 impl PlannerConfig {
-    /// Parses one complete parameter file's text (entries for `/planner`).
-    pub fn from_param_text(text: &str, name: &str) -> Result<Self, ParamError> {
-        let set = ParamFile::parse(text, name)?.params_for(&format!("/{}", Self::NODE_NAME));
-        from_params(&set)
-    }
-
     /// The shipped defaults, then each file in order, then the `-p name:=value` overrides;
     /// later values replace earlier ones key by key. Errors name the key and where it was
     /// set.
@@ -234,20 +333,9 @@ impl PlannerConfig {
         files: &[P],
         overrides: &[ParamOverride],
     ) -> Result<Self, ParamError> {
-        let defaults = Some((DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME));
+        let text = default_param_text::<Self>()?;
+        let defaults = Some((text.as_str(), DEFAULTS_NAME));
         load_node_config::<Self, P>(defaults, files, overrides).map(|(c, _)| c)
-    }
-}
-
-fn check(key: &str, v: f64, ok: bool, allowed: &str) -> Result<(), ConfigError> {
-    if v.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(ConfigError {
-            key: key.to_string(),
-            value: v.to_string(),
-            allowed: allowed.to_string(),
-        })
     }
 }
 
@@ -273,147 +361,19 @@ impl PlannerConfig {
         f64::from(self.freshness_cycles) * self.input_period_s
     }
 
-    /// Checks every value; the error names the first bad key.
+    /// Checks every value; the error names the first bad key (the checks are
+    /// [`NodeConfig::validate`]'s, written once).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        let m = &self.merge;
-        let l = &self.lane_change;
-        let s = &self.settle;
-        let pos = "> 0";
-        let nonneg = ">= 0";
-        check(
-            "decision_period_s",
-            self.decision_period_s,
-            self.decision_period_s > 0.0,
-            pos,
-        )?;
-        check(
-            "input_period_s",
-            self.input_period_s,
-            self.input_period_s > 0.0,
-            pos,
-        )?;
-        let fc = f64::from(self.freshness_cycles);
-        check("freshness_cycles", fc, self.freshness_cycles >= 1, ">= 1")?;
-        check(
-            "settle.lateral_offset_m",
-            s.lateral_offset_m,
-            s.lateral_offset_m > 0.0,
-            pos,
-        )?;
-        check(
-            "settle.heading_rad",
-            s.heading_rad,
-            s.heading_rad > 0.0,
-            pos,
-        )?;
-        check("settle.hold_s", s.hold_s, s.hold_s >= 0.0, nonneg)?;
-        let unit = "[0, 1]";
-        let f = &m.feasibility;
-        check(
-            "merge.feasibility.max_decel_mps2",
-            f.max_decel_mps2,
-            f.max_decel_mps2 > 0.0,
-            pos,
-        )?;
-        check(
-            "merge.feasibility.min_gap_m",
-            f.min_gap_m,
-            f.min_gap_m >= 0.0,
-            nonneg,
-        )?;
-        check(
-            "merge.feasibility.min_lane_left_m",
-            f.min_lane_left_m,
-            f.min_lane_left_m >= 0.0,
-            nonneg,
-        )?;
-        check(
-            "merge.feasibility.hidden_lag_speed_mps",
-            f.hidden_lag_speed_mps,
-            f.hidden_lag_speed_mps >= 0.0,
-            nonneg,
-        )?;
-        check(
-            "merge.zone_length_m",
-            m.zone_length_m,
-            m.zone_length_m > 0.0,
-            pos,
-        )?;
-        let lanes_differ = m.merge_lane != m.target_lane;
-        check(
-            "merge.target_lane",
-            f64::from(m.target_lane),
-            lanes_differ,
-            "!= merge.merge_lane",
-        )?;
-        for (k, v) in [
-            (
-                "merge.critical_gaps.gap50.lead_m",
-                m.critical_gaps.gap50.lead_m,
-            ),
-            (
-                "merge.critical_gaps.gap50.lag_m",
-                m.critical_gaps.gap50.lag_m,
-            ),
-            (
-                "merge.critical_gaps.gap85.lead_m",
-                m.critical_gaps.gap85.lead_m,
-            ),
-            (
-                "merge.critical_gaps.gap85.lag_m",
-                m.critical_gaps.gap85.lag_m,
-            ),
-        ] {
-            check(k, v, true, "finite")?;
+        let mut c = Checker::new();
+        NodeConfig::validate(self, &mut c);
+        match c.into_violations().into_iter().next() {
+            None => Ok(()),
+            Some(v) => Err(ConfigError {
+                key: v.key,
+                value: v.value,
+                allowed: v.allowed,
+            }),
         }
-        let lc_differ = l.origin_lane != l.target_lane;
-        check(
-            "lane_change.target_lane",
-            f64::from(l.target_lane),
-            lc_differ,
-            "!= lane_change.origin_lane",
-        )?;
-        let op = l.optimisation_period_s;
-        check("lane_change.optimisation_period_s", op, op > 0.0, pos)?;
-        check(
-            "lane_change.risk_threshold",
-            l.risk_threshold,
-            (0.0..=1.0).contains(&l.risk_threshold),
-            unit,
-        )?;
-        check(
-            "lane_change.ttc_threshold_s",
-            l.ttc_threshold_s,
-            l.ttc_threshold_s >= 0.0,
-            nonneg,
-        )?;
-        let t = &l.trigger;
-        check(
-            "lane_change.trigger.front_gap_m",
-            t.front_gap_m,
-            t.front_gap_m >= 0.0,
-            nonneg,
-        )?;
-        check(
-            "lane_change.trigger.speed_deficit_mps",
-            t.speed_deficit_mps,
-            true,
-            "finite",
-        )?;
-        check(
-            "lane_change.trigger.desired_speed_mps",
-            t.desired_speed_mps,
-            t.desired_speed_mps >= 0.0,
-            nonneg,
-        )?;
-        if let Some(r) = l.problem.invalid_reason() {
-            return Err(ConfigError {
-                key: "lane_change.problem".to_string(),
-                value: r,
-                allowed: "finite, bounds ordered, horizons and gaps >= 0".to_string(),
-            });
-        }
-        Ok(())
     }
 }
 
@@ -439,7 +399,7 @@ mod tests {
         c.merge.feasibility.max_decel_mps2 = 0.0;
         let e = c.validate().unwrap_err();
         assert_eq!(e.key, "merge.feasibility.max_decel_mps2");
-        assert!(e.to_string().contains("> 0"));
+        assert!(e.to_string().contains("(0, inf)"), "{e}");
         let c = PlannerConfig {
             decision_period_s: f64::NAN,
             ..PlannerConfig::default()
@@ -451,21 +411,20 @@ mod tests {
     }
 
     #[test]
-    fn shipped_file_parses_and_errors_name_key_and_line() {
-        let bad = DEFAULT_PARAM_FILE.replace("risk_threshold: 0.40 ", "risk_treshold: 0.40 ");
-        assert_ne!(bad, DEFAULT_PARAM_FILE);
-        let e = PlannerConfig::from_param_text(&bad, "x.yaml")
+    fn parameter_text_errors_name_key_and_line() {
+        use riskmerge_params::from_param_text;
+        let text = default_param_text::<PlannerConfig>().unwrap();
+        let bad = text.replace("risk_threshold: 0.4\n", "risk_treshold: 0.4\n");
+        assert_ne!(bad, text);
+        let e = from_param_text::<PlannerConfig>(&bad, "x.yaml")
             .unwrap_err()
             .to_string();
         assert!(e.contains("risk_treshold") && e.contains("x.yaml"), "{e}");
-        let g = DEFAULT_PARAM_FILE.replace(
-            "strategy: risk            # risk | gap50",
-            "strategy: gap85 #",
-        );
-        let c = PlannerConfig::from_param_text(&g, "g.yaml").unwrap();
+        let g = text.replacen("strategy: \"risk\"", "strategy: gap85", 1);
+        let c = from_param_text::<PlannerConfig>(&g, "g.yaml").unwrap();
         assert_eq!(c.merge.strategy, MergeStrategy::Gap85);
-        let r = DEFAULT_PARAM_FILE.replace("risk_threshold: 0.40", "risk_threshold: 1.40");
-        let e = PlannerConfig::from_param_text(&r, "r.yaml")
+        let r = text.replace("risk_threshold: 0.4\n", "risk_threshold: 1.4\n");
+        let e = from_param_text::<PlannerConfig>(&r, "r.yaml")
             .unwrap_err()
             .to_string();
         assert!(

@@ -4,6 +4,7 @@
 //! the same values from its run.
 
 use riskmerge_params::{Checker, NodeConfig, Range};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::stage::StageConfig;
@@ -13,7 +14,7 @@ use crate::stage::StageConfig;
 pub const DEFAULT_NEIGHBOUR_LENGTH_M: f64 = 5.0;
 
 /// The run the planner's events belong to (`ManeuverEvent.scenario`, `.seed`).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunInfo {
     /// `ManeuverEvent.scenario`, e.g. `merge_congested` (empty by default).
@@ -22,8 +23,9 @@ pub struct RunInfo {
     pub seed: u64,
 }
 
-/// `ego_length_m`, `neighbour_length_m`, `run.label`, `run.seed`, `risk_wait_s`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The planner binary's own keys beside the stage's [`crate::PlannerConfig`]: the vehicles'
+/// lengths, the run of the events and the lockstep wait for `/risk/merge`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerNodeParams {
     /// The AV's length (m); default the controller's vehicle length

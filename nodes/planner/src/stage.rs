@@ -15,7 +15,7 @@
 //!   fails safe), `cross_track_error_m`, `heading_error_rad`, `ego_speed_mps`,
 //!   `ego_accel_mps2`, the configured AV length, and `remaining_distance_m` when valid;
 //! - neighbours: `lead`, `lag`, `lag2`, `front` where `present`, with their `length_m`;
-//!   a length that is not positive (not estimated) becomes `neighbour_length_m` (5 m);
+//!   a length that is not positive (not estimated) becomes `neighbour_length_m`;
 //! - merge risk: `vehicle_seen` and `posterior` of each side;
 //! - stamps: each input keeps its own header stamp, so staleness is judged as the node
 //!   would judge it.
@@ -49,7 +49,8 @@ use crate::planner::Planner;
 use crate::risk::stage::stamp_to_sec;
 use crate::risk::ttc;
 
-/// What the stage needs beyond the planner configuration.
+/// What the stage needs beyond the planner configuration (from the planner node's own
+/// parameters, [`crate::node_params::PlannerNodeParams::stage_config`], where each default is written).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StageConfig {
@@ -61,17 +62,6 @@ pub struct StageConfig {
     pub scenario_label: String,
     /// `ManeuverEvent.seed`: the traffic seed of the run.
     pub seed: u64,
-}
-
-impl Default for StageConfig {
-    fn default() -> Self {
-        StageConfig {
-            ego_length_m: 5.0,
-            neighbour_length_m: 5.0,
-            scenario_label: String::new(),
-            seed: 0,
-        }
-    }
 }
 
 /// Everything one planner cycle publishes.

@@ -53,7 +53,7 @@ fn merge_states_and_events_on_the_wire() {
     let label = StageConfig {
         scenario_label: "merge_congested".to_string(),
         seed: 9,
-        ..StageConfig::default()
+        ..crate::node_params::PlannerNodeParams::default().stage_config()
     };
     let mut st = PlannerStage::new(cfg, label).unwrap();
     // Upstream of the zone: lane keeping.
@@ -85,7 +85,11 @@ fn merge_states_and_events_on_the_wire() {
 
 #[test]
 fn unknown_lane_or_stale_risk_fails_safe() {
-    let mut st = PlannerStage::new(PlannerConfig::default(), StageConfig::default()).unwrap();
+    let mut st = PlannerStage::new(
+        PlannerConfig::default(),
+        crate::node_params::PlannerNodeParams::default().stage_config(),
+    )
+    .unwrap();
     let s = surroundings(0.0, -1, Some(100.0));
     let o = st.step(Some(&s), Some(&risk(0.0, 0.0)), &sec_to_stamp(0.0));
     assert_eq!(o.state.state, PlannerStateMsg::STATE_LANE_KEEPING);
@@ -119,7 +123,11 @@ fn unknown_lane_or_stale_risk_fails_safe() {
 
 #[test]
 fn an_implausible_surroundings_runs_the_cycle_on_nothing_known() {
-    let mut st = PlannerStage::new(PlannerConfig::default(), StageConfig::default()).unwrap();
+    let mut st = PlannerStage::new(
+        PlannerConfig::default(),
+        crate::node_params::PlannerNodeParams::default().stage_config(),
+    )
+    .unwrap();
     let mut s = surroundings(0.0, 0, Some(100.0));
     s.lead.speed_mps = -50.0;
     let o = st.step(Some(&s), Some(&risk(0.0, 0.0)), &sec_to_stamp(0.0));
@@ -146,7 +154,11 @@ fn an_implausible_surroundings_runs_the_cycle_on_nothing_known() {
 
 #[test]
 fn silence_is_judged_by_the_callers_clock() {
-    let mut st = PlannerStage::new(PlannerConfig::default(), StageConfig::default()).unwrap();
+    let mut st = PlannerStage::new(
+        PlannerConfig::default(),
+        crate::node_params::PlannerNodeParams::default().stage_config(),
+    )
+    .unwrap();
     let bound = st.max_input_age_s();
     assert_eq!(st.silence(&sec_to_stamp(100.0)), None, "no cycle yet");
     let s = surroundings(10.0, 0, Some(300.0));
@@ -170,7 +182,11 @@ fn lane_change_decision_becomes_a_lane_change_risk() {
     cfg.lane_change.strategy = LaneChangeStrategy::Risk;
     cfg.lane_change.origin_lane = 2;
     cfg.lane_change.target_lane = 3;
-    let mut st = PlannerStage::new(cfg, StageConfig::default()).unwrap();
+    let mut st = PlannerStage::new(
+        cfg,
+        crate::node_params::PlannerNodeParams::default().stage_config(),
+    )
+    .unwrap();
     let mut s = surroundings(0.0, 2, None);
     s.front = vehicle(30.0, 21.0);
     s.lead = vehicle(60.0, 25.0);
@@ -227,7 +243,11 @@ fn lane_change_scene(k: u32) -> SurroundingsMsg {
 
 #[test]
 fn a_free_target_lane_starts_the_maneuver_with_its_lane_change_risk() {
-    let mut planner = PlannerStage::new(lane_change_cfg(), StageConfig::default()).unwrap();
+    let mut planner = PlannerStage::new(
+        lane_change_cfg(),
+        crate::node_params::PlannerNodeParams::default().stage_config(),
+    )
+    .unwrap();
     let mut first = None;
     for k in 0..100 {
         let s = lane_change_scene(k);
@@ -253,7 +273,11 @@ fn a_free_target_lane_starts_the_maneuver_with_its_lane_change_risk() {
 #[test]
 fn the_lane_change_risk_does_not_depend_on_the_merge_risk() {
     // The lane-change FSM reads no merge risk: the message is the same with or without it.
-    let mut with = PlannerStage::new(lane_change_cfg(), StageConfig::default()).unwrap();
+    let mut with = PlannerStage::new(
+        lane_change_cfg(),
+        crate::node_params::PlannerNodeParams::default().stage_config(),
+    )
+    .unwrap();
     let mut without = with.clone();
     for k in 0..100 {
         let s = lane_change_scene(k);

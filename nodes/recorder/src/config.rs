@@ -1,18 +1,20 @@
-//! The recorder's typed configuration (`config/recorder.param.yaml`, `recorder:
-//! ros__parameters:`). The shipped file is the only place defaults are written:
-//! [`RecorderConfig::default`] parses it (embedded at build time).
+//! The recorder's typed configuration (`recorder: ros__parameters:`). The defaults are
+//! written only in [`RecorderConfig::default`]; `config/recorder.param.yaml`, the schema and
+//! the README table are generated from it (`cargo run -- params gen`).
 
 use std::path::PathBuf;
-use std::sync::OnceLock;
 use std::time::Duration;
 
-use riskmerge_params::{Checker, NodeConfig, ParamError, ParamFile, ParamSet, Range, from_params};
+use riskmerge_params::{
+    Checker, NodeConfig, ParamError, ParamFile, ParamSet, Range, default_param_text, from_params,
+};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::writer::{ChunkCompression, WriterOptions};
 
 /// How a bag is laid out on disk.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum OutputForm {
     /// `<name>/<name>_0.mcap` plus `metadata.yaml` (what `ros2 bag record` writes).
@@ -22,53 +24,60 @@ pub enum OutputForm {
 }
 
 /// The whole recorder configuration.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RecorderConfig {
-    /// Record every discovered topic of a known type (else only `topics`).
+    /// true: record every topic seen in the DDS graph whose type is a riskmerge_msgs type
+    /// (standard or custom); false: only `topics`.
     pub record_all: bool,
     /// Topics recorded when `record_all` is false.
     pub topics: Vec<String>,
     /// Topics never recorded.
     pub exclude_topics: Vec<String>,
-    /// Record `/clock`.
+    /// Record `/clock` (rosgraph_msgs/msg/Clock) like any topic.
     pub record_clock: bool,
-    /// Directory the bags go into.
+    /// Directory the bags are written into (created if missing).
     pub output_dir: String,
     /// Bag name; empty: `riskmerge_YYYYmmdd_HHMMSS` (UTC).
     pub bag_name: String,
-    /// Directory or bare file.
+    /// `directory`: `<name>/<name>_0.mcap` + `metadata.yaml`; `file`: `<name>.mcap`.
     pub form: OutputForm,
-    /// Longest time a chunk stays open (s).
+    /// Longest time a chunk stays open (s): `kill -9` loses at most this.
     pub chunk_interval_s: f64,
-    /// Largest chunk (bytes, uncompressed).
+    /// Largest chunk (bytes, uncompressed): a chunk this large is written out earlier.
     pub chunk_size_bytes: i64,
     /// Chunk compression.
     pub compression: ChunkCompression,
-    /// Log time from `/clock` instead of the receive wall time.
+    /// Log time = the last `/clock` time received (else the receive wall time).
     pub use_sim_time: bool,
-    /// Graph polling period (s).
+    /// How often the DDS graph is polled for new topics (s).
     pub discovery_period_s: f64,
-    /// Idle sleep between reads (ms).
+    /// Sleep between reads when no sample is waiting (ms).
     pub poll_period_ms: i64,
 }
 
-/// The shipped parameter file, embedded.
-pub const DEFAULT_PARAM_FILE: &str = include_str!("../../../config/recorder.param.yaml");
-/// Name used for the embedded file in error messages.
-pub const DEFAULT_PARAM_FILE_NAME: &str = "config/recorder.param.yaml";
+/// Name of the defaults layer in messages.
+pub const DEFAULTS_NAME: &str = "<defaults of recorder>";
 
 impl Default for RecorderConfig {
-    /// The shipped defaults, parsed once from the embedded parameter file.
+    /// The shipped defaults, written only here (`config/recorder.param.yaml` is generated
+    /// from them).
     fn default() -> Self {
-        static DEFAULT: OnceLock<RecorderConfig> = OnceLock::new();
-        DEFAULT
-            .get_or_init(|| {
-                // The shipped file is part of the build and checked by a test.
-                RecorderConfig::from_sets(ParamSet::new())
-                    .unwrap_or_else(|e| panic!("shipped parameter file is invalid: {e}"))
-            })
-            .clone()
+        RecorderConfig {
+            record_all: true,
+            topics: vec!["/clock".into(), "/risk/merge".into()],
+            exclude_topics: vec!["/parameter_events".into()],
+            record_clock: true,
+            output_dir: "bags".into(),
+            bag_name: String::new(),
+            form: OutputForm::Directory,
+            chunk_interval_s: 0.5,
+            chunk_size_bytes: 4194304,
+            compression: ChunkCompression::Zstd,
+            use_sim_time: false,
+            discovery_period_s: 0.2,
+            poll_period_ms: 2,
+        }
     }
 }
 
@@ -122,7 +131,7 @@ impl NodeConfig for RecorderConfig {
 impl RecorderConfig {
     /// The shipped defaults with `later` (from `--params-file` and `-p`) applied on top.
     pub fn from_sets(later: ParamSet) -> Result<Self, ParamError> {
-        let mut set = ParamFile::parse(DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME)?
+        let mut set = ParamFile::parse(&default_param_text::<Self>()?, DEFAULTS_NAME)?
             .params_for(&format!("/{}", Self::NODE_NAME));
         set.merge(later);
         from_params(&set)

@@ -18,6 +18,7 @@ use std::time::Duration;
 
 use mcap::records::MessageHeader;
 use mcap::{Compression, WriteOptions, Writer};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::error::BagError;
@@ -37,7 +38,7 @@ pub const QOS_KEY: &str = "offered_qos_profiles";
 pub const TYPE_HASH_KEY: &str = "topic_type_hash";
 
 /// Chunk compression.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ChunkCompression {
     /// Stored as is.

@@ -1,14 +1,15 @@
 //! The typed configuration of the risk models (node `risk_assessment`). The shipped
-//! defaults are `config/risk_assessment.param.yaml`, embedded at build time:
-//! [`RiskConfig::default`] parses that file, so no default is written twice.
+//! defaults are [`RiskConfig::default`] (written only there);
+//! `config/risk_assessment.param.yaml`, `schema/risk_assessment.schema.json` and the README
+//! table are generated from it (`cargo run -- params gen`).
 
 use std::path::Path;
-use std::sync::OnceLock;
 
 use riskmerge_params::{
-    Checker, NodeConfig, ParamError, ParamFile, ParamOverride, Range, RosArgs, from_params,
-    load_node_config,
+    Checker, NodeConfig, ParamError, ParamFile, ParamOverride, Range, RosArgs, default_param_text,
+    from_params, load_node_config,
 };
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::lane_change::{LaneChangeT1, LaneChangeT2};
@@ -16,13 +17,12 @@ use crate::likelihood::SideDistributions;
 use crate::metrics::Gipps;
 use crate::prior::{MergeLagModel, MergeLeadModel};
 
-/// Text of the shipped parameter file.
-pub const DEFAULT_PARAM_FILE: &str = include_str!("../../../config/risk_assessment.param.yaml");
-/// Name of the shipped file in messages.
-pub const DEFAULT_PARAM_FILE_NAME: &str = "config/risk_assessment.param.yaml";
+/// Name of the defaults layer in messages (a value no file or `-p` changed comes from
+/// there).
+pub const DEFAULTS_NAME: &str = "<defaults of risk_assessment>";
 
 /// Every parameter of the risk models.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RiskConfig {
     /// Merging: priors, threshold, τ.
@@ -38,7 +38,7 @@ pub struct RiskConfig {
 }
 
 /// Parameter group `merge`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MergeConfig {
     /// A side is safe when its posterior is below this.
@@ -52,7 +52,7 @@ pub struct MergeConfig {
 }
 
 /// Parameter group `likelihood`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LikelihoodConfig {
     /// Δa, m.
@@ -64,7 +64,7 @@ pub struct LikelihoodConfig {
 }
 
 /// Parameter group `lane_change`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LaneChangeConfig {
     /// TTC threshold of a conflict, s (τ of the lane change's TET/TIT). The acceptance
@@ -77,7 +77,7 @@ pub struct LaneChangeConfig {
 }
 
 /// Parameter group `ttc`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TtcConfig {
     /// |relative acceleration| below this is zero, m/s².
@@ -85,7 +85,7 @@ pub struct TtcConfig {
 }
 
 /// Parameter group `metrics`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MetricsConfig {
     /// Gipps safe gap.
@@ -194,27 +194,87 @@ impl NodeConfig for RiskConfig {
 }
 
 impl Default for RiskConfig {
-    /// The shipped defaults, parsed once from the embedded parameter file.
+    /// The shipped defaults: the values of METHOD.md (Jin 2021). This is the one place they
+    /// are written; `config/risk_assessment.param.yaml` is generated from it.
     fn default() -> Self {
-        static DEFAULT: OnceLock<RiskConfig> = OnceLock::new();
-        DEFAULT
-            .get_or_init(|| {
-                // The shipped file is part of the build and checked by a test; failing here
-                // is a build defect, not an input error.
-                RiskConfig::from_param_text(DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME)
-                    .unwrap_or_else(|e| panic!("shipped parameter file is invalid: {e}"))
-            })
-            .clone()
+        use crate::distribution::GapDistribution::{Gamma, Uniform, Weibull};
+        RiskConfig {
+            merge: MergeConfig {
+                threshold: 0.5,
+                tau: 2.0,
+                lead: MergeLeadModel {
+                    intercept: 1.349326,
+                    acce_merge: -0.443147,
+                    remaining_distance: 0.051307,
+                    speed_lead: -0.634264,
+                    acce_lead: -0.496883,
+                    gap_lead: -0.574225,
+                },
+                lag: MergeLagModel {
+                    intercept: -1.375914,
+                    speed_merge: 0.357079,
+                    acce_merge: -4.083407,
+                    acce_lag: 4.716775,
+                    remaining_distance: 0.030880,
+                    speed_dif: 5.674505,
+                    gap_lag: -3.256164,
+                },
+            },
+            likelihood: LikelihoodConfig {
+                delta_gap: 0.5,
+                lead: SideDistributions {
+                    risky: Uniform {
+                        min: -4.997,
+                        max: 52.100,
+                    },
+                    safe: Weibull {
+                        shape: 1.610,
+                        scale: 49.766,
+                    },
+                },
+                lag: SideDistributions {
+                    risky: Weibull {
+                        shape: 1.178,
+                        scale: 15.061,
+                    },
+                    safe: Gamma {
+                        shape: 3.821,
+                        rate: 0.067,
+                    },
+                },
+            },
+            lane_change: LaneChangeConfig {
+                tau: 3.0,
+                t1: LaneChangeT1 {
+                    intercept: 2.24392,
+                    speed_lc_veh: 0.23483,
+                    speed_front: -0.18844,
+                    speed_lead: -0.13023,
+                },
+                t2: LaneChangeT2 {
+                    intercept: 0.780909,
+                    speed_lead: -0.002122,
+                    acce_lag: 0.130804,
+                    gap_lag: -0.061061,
+                },
+            },
+            ttc: TtcConfig {
+                accel_epsilon: crate::ttc::ACCEL_EPSILON,
+            },
+            metrics: MetricsConfig {
+                gipps: Gipps {
+                    tau: 0.9,
+                    b_av: 4.6,
+                    b_lead: 4.2,
+                },
+                merge_step: 0.2,
+                lane_change_step: 0.02,
+            },
+        }
     }
 }
 
 impl RiskConfig {
-    /// Parse one complete parameter file's text (entries for `/risk_assessment`).
-    pub fn from_param_text(text: &str, name: &str) -> Result<Self, ParamError> {
-        let set = ParamFile::parse(text, name)?.params_for(&format!("/{}", Self::NODE_NAME));
-        from_params(&set)
-    }
-
     /// The shipped defaults, then each file in order, then the `-p name:=value`
     /// overrides; later values replace earlier ones key by key, and a distribution group
     /// whose `family` is set is replaced whole. Errors name the key and the file:line (or
@@ -223,7 +283,8 @@ impl RiskConfig {
         files: &[P],
         overrides: &[ParamOverride],
     ) -> Result<Self, ParamError> {
-        let defaults = Some((DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME));
+        let text = default_param_text::<Self>()?;
+        let defaults = Some((text.as_str(), DEFAULTS_NAME));
         load_node_config::<Self, P>(defaults, files, overrides).map(|(c, _)| c)
     }
 
@@ -233,7 +294,7 @@ impl RiskConfig {
     pub fn from_ros_args(ros: &RosArgs) -> Result<Self, ParamError> {
         let node = ros.node_name(Self::NODE_NAME);
         let fqn = ros.fully_qualified_name(Self::NODE_NAME, "/");
-        let mut set = ParamFile::parse(DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME)?
+        let mut set = ParamFile::parse(&default_param_text::<Self>()?, DEFAULTS_NAME)?
             .params_for(&format!("/{}", Self::NODE_NAME));
         set.merge_tagged(ros.params_for(&fqn, &node, Self::TAG_KEY)?, Self::TAG_KEY);
         from_params(&set)

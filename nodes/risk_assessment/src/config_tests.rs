@@ -205,7 +205,7 @@ fn writer_round_trips_the_defaults() {
     let c = RiskConfig::default();
     let text = riskmerge_params::to_param_yaml("risk_assessment", &c).expect("writable");
     assert_eq!(
-        RiskConfig::from_param_text(&text, "written").expect("reads back"),
+        riskmerge_params::from_param_text::<RiskConfig>(&text, "written").expect("reads back"),
         c
     );
 }

@@ -3,13 +3,14 @@
 //! that it neither cancels nor underflows for large gaps.
 
 use riskmerge_params::{Checker, Range};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{Continuous, ContinuousCDF, Gamma, LogNormal, Normal, Uniform, Weibull};
 
 use crate::error::RiskError;
 
 /// A gap distribution: family and parameters (parameter-file group with a `family` key).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(tag = "family", rename_all = "snake_case", deny_unknown_fields)]
 pub enum GapDistribution {
     /// Weibull: `F(x) = 1 − exp(−(x/scale)^shape)` for x ≥ 0.

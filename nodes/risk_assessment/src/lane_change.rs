@@ -1,6 +1,7 @@
 //! Lane-change risk models (METHOD §8, Appendix D): plain logistic regressions used for
 //! gap selection (t1) and maneuvering (t2).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::config::RiskConfig;
@@ -8,7 +9,7 @@ use crate::logistic::logistic;
 
 /// The t1 (gap selection) model: `logistic(β0 + β1·Speed_LC_veh + β2·Speed_front +
 /// β3·Speed_lead)`; coefficients per m/s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LaneChangeT1 {
     /// Intercept.
@@ -44,7 +45,7 @@ impl Default for LaneChangeT1 {
 }
 
 /// The t2 (maneuvering) model: `logistic(β0 + β1·Speed_lead + β2·Acce_lag + β3·Gap_lag)`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LaneChangeT2 {
     /// Intercept.

@@ -1,13 +1,14 @@
 //! Likelihood of a measured gap given the risk status (METHOD §3, Eq. 3-8):
 //! `P(Gap = a | E) ≈ F(a + Δa | E) − F(a − Δa | E)`, kept in log space.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::distribution::{GapDistribution, PreparedDistribution};
 use crate::error::RiskError;
 
 /// The two gap distributions of one side (parameter group `likelihood.<side>`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SideDistributions {
     /// Gap given risk status 1 (L1).

@@ -1,6 +1,7 @@
 //! Evaluation metrics (METHOD §9): Gipps' minimum safe gap, time exposed TTC (TET) and
 //! time integrated TTC (TIT, the dissertation's inverse-TTC form).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Gipps' minimum safe gap (Eq. 4-1):
@@ -11,7 +12,7 @@ pub fn gipps_safe_gap(v_av: f64, v_lead: f64, tau: f64, b_av: f64, b_lead: f64) 
 }
 
 /// Parameters of the Gipps safe gap (parameter group `metrics.gipps`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Gipps {
     /// Reaction time τ, s.

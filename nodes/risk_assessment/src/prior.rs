@@ -1,6 +1,7 @@
 //! Prior crash risk of merging (METHOD §2, Eq. 3-6, 3-7, Appendix C): fixed-effects part
 //! of the mixed-effects logistic regressions, random intercept set to zero.
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::logistic::Probability;
@@ -45,7 +46,7 @@ impl MergeLagInputs {
 }
 
 /// Coefficients of the lead model (Appendix C); each is per unit of its input.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MergeLeadModel {
     /// Intercept.
@@ -80,7 +81,7 @@ impl MergeLeadModel {
 }
 
 /// Coefficients of the lag model (Appendix C); each is per unit of its input.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MergeLagModel {
     /// Intercept.

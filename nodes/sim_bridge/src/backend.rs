@@ -163,19 +163,20 @@ pub fn open_backend(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+    use riskmerge_params::{default_param_text, from_param_text};
 
     #[test]
     fn backend_parameter_parses_and_builtin_delegates() {
         assert_eq!(BackendKind::parse("sumo"), Some(BackendKind::Sumo));
         assert_eq!(BackendKind::parse("builtin"), Some(BackendKind::Builtin));
         assert_eq!(BackendKind::parse("vissim"), None);
-        let text = DEFAULT_PARAM_FILE.replace("backend: \"builtin\"", "backend: \"sumo\"");
-        let c = ScenarioConfig::from_param_text(&text, DEFAULT_PARAM_FILE_NAME)
-            .unwrap_or_else(|e| panic!("{e}"));
+        let defaults = default_param_text::<ScenarioConfig>().unwrap();
+        let text = defaults.replace("backend: \"builtin\"", "backend: \"sumo\"");
+        let c =
+            from_param_text::<ScenarioConfig>(&text, "d.yaml").unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(c.backend, BackendKind::Sumo);
-        let bad = DEFAULT_PARAM_FILE.replace("backend: \"builtin\"", "backend: \"vissim\"");
-        let e = ScenarioConfig::from_param_text(&bad, "b.yaml").expect_err("unknown backend");
+        let bad = defaults.replace("backend: \"builtin\"", "backend: \"vissim\"");
+        let e = from_param_text::<ScenarioConfig>(&bad, "b.yaml").expect_err("unknown backend");
         assert!(e.to_string().contains("backend"), "{e}");
         // The trait object gives the built-in simulator's own answers.
         let cfg = ScenarioConfig {

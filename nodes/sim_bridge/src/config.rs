@@ -4,12 +4,13 @@
 use riskmerge_dynamics::bicycle::BicycleParams;
 use riskmerge_dynamics::idm::IdmParams;
 use riskmerge_map::MapConfig;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::sumo::config::SumoConfig;
 
 /// Which scenario to build.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum ScenarioKind {
     /// Three freeway lanes, an on-ramp feeding a 125 m merge lane; the AV starts on the ramp.
@@ -30,7 +31,7 @@ impl ScenarioKind {
 }
 
 /// Which traffic simulator runs the scenario.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum BackendKind {
     /// The built-in simulator (default).
@@ -60,7 +61,7 @@ impl BackendKind {
 }
 
 /// Traffic condition, which sets the freeway demand per lane (METHOD.md §10).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "kebab-case")]
 pub enum Condition {
     /// LOS B.
@@ -101,7 +102,7 @@ pub fn demand_veh_h_per_lane(kind: ScenarioKind, condition: Condition) -> f64 {
 }
 
 /// A per-driver parameter drawn from a normal distribution, clamped to `[min, max]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Spread {
     /// Mean.
@@ -121,7 +122,7 @@ impl Spread {
 }
 
 /// The whole scenario. The run's seed is passed to [`crate::Sim::new`] separately.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScenarioConfig {
     /// Merge or lane change.
@@ -205,7 +206,7 @@ impl ScenarioConfig {
 /// The traffic detectors of both scenarios (only the one matching `kind` is used). The road
 /// itself (lanes, widths, merge lane, length, speed limit) is the map
 /// (`riskmerge_map::MapConfig`, parameters `map.*`).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct RoadConfig {
     /// Merge scenario.
@@ -215,7 +216,7 @@ pub struct RoadConfig {
 }
 
 /// Merge scenario detectors (x along the freeway from its upstream end).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct MergeRoadConfig {
     /// Detector positions (m).
@@ -231,7 +232,7 @@ impl Default for MergeRoadConfig {
 }
 
 /// Lane-change scenario detectors.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct LaneChangeRoadConfig {
     /// Detector positions (m).
@@ -247,7 +248,7 @@ impl Default for LaneChangeRoadConfig {
 }
 
 /// Distributions of the human drivers' parameters (each drawn per driver).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DriverConfig {
     /// Desired speed as a multiple of the speed limit.
@@ -336,7 +337,7 @@ impl Default for DriverConfig {
 }
 
 /// Vehicle generation at the upstream boundary (freeway lanes and ramp).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct InflowConfig {
     /// Minimum of the shifted-exponential arrival headway (s).
@@ -362,7 +363,7 @@ impl Default for InflowConfig {
 
 /// What a yielding driver does: in lane 1 for a vehicle in the merge lane ahead of it, and
 /// in any lane for the AV moving towards its lane from an adjacent one.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct YieldConfig {
     /// Hardest deceleration a yielding driver accepts to open a gap (m/s², positive).
@@ -391,7 +392,7 @@ impl Default for YieldConfig {
 }
 
 /// The AV: geometry, where it starts, and how humans predict it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct EgoConfig {
     /// Kinematic bicycle geometry (METHOD.md §6).

@@ -55,7 +55,7 @@ pub use error::ConfigError;
 pub use inflow::InflowStats;
 pub use merging::AcceptedGap;
 pub use outcome::{EgoCommand, StepOutcome};
-pub use params::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
+pub use params::DEFAULTS_NAME;
 pub use queries::{LeaderLink, Neighbour};
 pub use road::{LaneGeometry, MergeGeometry, OffRoad, Road};
 pub use sensors::{SensorFrame, SensorSuite};

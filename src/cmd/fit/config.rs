@@ -12,7 +12,7 @@ use riskmerge_calib::dist::Dist;
 use riskmerge_calib::gaps::{GapFits, Side};
 use riskmerge_calib::logit::Coefficient;
 use riskmerge_params::{NodeConfig, to_param_yaml};
-use riskmerge_risk_assessment::RiskConfig;
+use riskmerge_risk_assessment::{GapDistribution, RiskConfig};
 use serde_json::{Map, Value, json};
 
 use super::usage;
@@ -88,14 +88,18 @@ fn group_mut<'a>(v: &'a mut Value, pointer: &str) -> Result<&'a mut Map<String, 
 
 fn write(out: &Path, v: Value, header: &str) -> Result<()> {
     let cfg: RiskConfig = serde_json::from_value(v).context("building the new config")?;
+    write_config(out, &cfg, header)
+}
+
+fn write_config(out: &Path, cfg: &RiskConfig, header: &str) -> Result<()> {
     let text = format!(
         "{header}{}",
-        to_param_yaml(RiskConfig::NODE_NAME, &cfg).map_err(|e| anyhow!("{e}"))?
+        to_param_yaml(RiskConfig::NODE_NAME, cfg).map_err(|e| anyhow!("{e}"))?
     );
     std::fs::write(out, text).with_context(|| format!("writing {}", out.display()))?;
     let back = RiskConfig::from_param_files(&[out], &[])
         .map_err(|e| usage(format!("the written {} does not load: {e}", out.display())))?;
-    if back != cfg {
+    if &back != cfg {
         return Err(anyhow!("{} does not read back as written", out.display()));
     }
     Ok(())
@@ -128,24 +132,25 @@ pub fn write_coefficients(
     write(out, v, &header)
 }
 
-/// The risk node's distribution group for a fitted distribution.
-fn distribution(d: &Dist) -> Value {
+/// The risk node's gap distribution for a fitted one (the calibration crate's [`Dist`] and
+/// the risk node's [`GapDistribution`] are the same five families; calibration does not
+/// depend on the node, so the conversion lives here, typed and exhaustive).
+fn distribution(d: &Dist) -> GapDistribution {
     match *d {
-        Dist::Weibull { shape, scale } => {
-            json!({"family": "weibull", "shape": shape, "scale": scale})
-        }
-        Dist::Gamma { shape, rate } => json!({"family": "gamma", "shape": shape, "rate": rate}),
-        Dist::Uniform { min, max } => json!({"family": "uniform", "min": min, "max": max}),
-        Dist::Lognormal { meanlog, sdlog } => {
-            json!({"family": "lognormal", "mu": meanlog, "sigma": sdlog})
-        }
-        Dist::Normal { mean, sd } => json!({"family": "normal", "mean": mean, "std_dev": sd}),
+        Dist::Weibull { shape, scale } => GapDistribution::Weibull { shape, scale },
+        Dist::Gamma { shape, rate } => GapDistribution::Gamma { shape, rate },
+        Dist::Uniform { min, max } => GapDistribution::Uniform { min, max },
+        Dist::Lognormal { meanlog, sdlog } => GapDistribution::Lognormal {
+            mu: meanlog,
+            sigma: sdlog,
+        },
+        Dist::Normal { mean, sd } => GapDistribution::Normal { mean, std_dev: sd },
     }
 }
 
 /// Replaces the four gap distributions by the lowest-AIC fits.
 pub fn write_gap_distributions(base_file: Option<&Path>, out: &Path, fits: &GapFits) -> Result<()> {
-    let mut v = serde_json::to_value(base(base_file)?)?;
+    let mut cfg = base(base_file)?;
     for t in &fits.types {
         let Some(best) = &t.best else {
             return Err(usage(format!(
@@ -157,16 +162,19 @@ pub fn write_gap_distributions(base_file: Option<&Path>, out: &Path, fits: &GapF
             )));
         };
         let side = match t.side {
-            Side::Lead => "lead",
-            Side::Lag => "lag",
+            Side::Lead => &mut cfg.likelihood.lead,
+            Side::Lag => &mut cfg.likelihood.lag,
         };
-        let event = if t.risk_status == 1 { "risky" } else { "safe" };
-        let group = group_mut(&mut v, &format!("/likelihood/{side}"))?;
-        group.insert(event.to_string(), distribution(best));
+        let slot = if t.risk_status == 1 {
+            &mut side.risky
+        } else {
+            &mut side.safe
+        };
+        *slot = distribution(best);
     }
-    write(
+    write_config(
         out,
-        v,
+        &cfg,
         "# likelihood.lead/lag: gap distributions refitted by `riskmerge fit gaps`.\n",
     )
 }

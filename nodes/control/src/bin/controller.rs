@@ -26,7 +26,7 @@ use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
-use riskmerge_node::params::{ClockMode, generated_defaults, load};
+use riskmerge_node::params::{ClockMode, load, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
 use riskmerge_ros::{NodeSetup, RosPublisher, RosTime};
@@ -139,12 +139,8 @@ impl Node for ControllerNode {
 
 fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let fqn = ns.node.fully_qualified_name();
-    let text = generated_defaults::<ControllerConfig>()?;
-    let loaded = load::<ControllerConfig>(
-        &ns.node,
-        &ns.ros_args,
-        (&text, "<ControllerConfig::default()>"),
-    )?;
+    let (text, text_name) = shipped_defaults::<ControllerConfig>()?;
+    let loaded = load::<ControllerConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     let map = loaded.map(&fqn)?;
     let stage = ControllerStage::new(&loaded.config, map.lane_width_m)
         .map_err(|e| NodeError::stage_config(NAME, e))?;

@@ -27,7 +27,7 @@ use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, NoSecondary, Node, Pairing, spin};
-use riskmerge_node::params::{generated_defaults, load};
+use riskmerge_node::params::{load, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
@@ -130,12 +130,8 @@ impl Node for PerceptionNode {
 }
 
 fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
-    let text = generated_defaults::<PerceptionConfig>()?;
-    let loaded = load::<PerceptionConfig>(
-        &ns.node,
-        &ns.ros_args,
-        (&text, "<PerceptionConfig::default()>"),
-    )?;
+    let (text, text_name) = shipped_defaults::<PerceptionConfig>()?;
+    let loaded = load::<PerceptionConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     let map = loaded.map(&ns.node.fully_qualified_name())?;
     let cfg = loaded.config;
     let target_lane = cfg.target_lane;

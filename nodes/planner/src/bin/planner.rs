@@ -30,14 +30,12 @@ use riskmerge_msgs::riskmerge_msgs::msg::{
 };
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
-use riskmerge_node::params::{ClockMode, load_extra};
+use riskmerge_node::params::{ClockMode, load_extra, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
 use riskmerge_params::RosArgs;
 use riskmerge_planner::PlannerConfig;
-use riskmerge_planner::config::{
-    DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME, MergeStrategy, Scenario,
-};
+use riskmerge_planner::config::{MergeStrategy, Scenario};
 use riskmerge_planner::node_params::PlannerNodeParams;
 use riskmerge_planner::stage::{PlannerStage, StageOutput};
 use riskmerge_ros::{NodeSetup, RosPublisher};
@@ -167,11 +165,12 @@ impl Node for PlannerNode {
 
 fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let fqn = ns.node.fully_qualified_name();
+    let (text, text_name) = shipped_defaults::<PlannerConfig>()?;
     let (loaded, own) = load_extra::<PlannerConfig, PlannerNodeParams>(
         &fqn,
         ns.node.name(),
         &ns.ros_args,
-        (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
+        (&text, &text_name),
     )?;
     let cfg = loaded.config;
     check_gaps(&cfg, &ns.ros_args, &fqn)?;

@@ -1,6 +1,7 @@
 //! The data of the lane-change problems: the scene, the limits and substitutes, and the
 //! outcome of a stage ("no feasible acceleration" is an outcome, not an error).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::bilinear::Outcome;
@@ -28,7 +29,7 @@ pub struct Scene {
 }
 
 /// Limits and substitutes of the three problems (shipped values: METHOD.md §8's).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ProblemParams {
     /// Minimum gap at the end of the horizon, `D_min` (m).

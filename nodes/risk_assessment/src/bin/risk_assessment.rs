@@ -18,11 +18,10 @@ use std::time::Duration;
 use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, NoSecondary, Node, Pairing, spin};
-use riskmerge_node::params::load;
+use riskmerge_node::params::{load, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
 use riskmerge_risk_assessment::RiskConfig;
-use riskmerge_risk_assessment::config::{DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME};
 use riskmerge_risk_assessment::stage::RiskStage;
 use riskmerge_ros::{NodeSetup, RosPublisher};
 
@@ -69,11 +68,8 @@ impl Node for RiskNode {
 }
 
 fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
-    let loaded = load::<RiskConfig>(
-        &ns.node,
-        &ns.ros_args,
-        (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
-    )?;
+    let (text, text_name) = shipped_defaults::<RiskConfig>()?;
+    let loaded = load::<RiskConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     let stage = RiskStage::new(loaded.config).map_err(|e| NodeError::stage_config(NAME, e))?;
     let node = &mut ns.node;
     let input = node.subscription::<Surroundings>(topics::SURROUNDINGS, topics::pipeline())?;

@@ -8,83 +8,20 @@
 //! - the run's own keys ([`BridgeParams`]: `strategy`, `seed`, `sensor_seed`, `perception`,
 //!   `record`, the timeouts and `monitor.*`, the measurements of the summary);
 //! - everything else: the scenario configuration (`riskmerge_sim_bridge::ScenarioConfig`,
-//!   `kind`, `condition`, `warm_up_s`, `backend`, …, defaults in
-//!   `config/sim_bridge.param.yaml`).
+//!   `kind`, `condition`, `warm_up_s`, `backend`, …, defaults `ScenarioConfig::default()`,
+//!   written to `config/sim_bridge.param.yaml` by `riskmerge params gen`).
 //!
 //! The sensors' configuration (`/sensors` entries) is the simulated sensors' own.
 
 use riskmerge_map::MapConfig;
 use riskmerge_node::NodeError;
-use riskmerge_node::params::{SuiteParams, generated_defaults, merged, take_group};
-use riskmerge_params::{
-    Checker, NodeConfig, ParamError, ParamFile, ParamSet, Range, RosArgs, from_params,
-};
-use riskmerge_run::{MonitorConfig, PerceptionKind, RunSpec, Strategy};
+use riskmerge_node::params::{SuiteParams, merged, shipped_defaults, take_group};
+use riskmerge_params::{NodeConfig, ParamError, ParamFile, ParamSet, RosArgs, from_params};
+use riskmerge_run::RunSpec;
 use riskmerge_sensors::SensorsConfig;
 use riskmerge_sim_bridge::ScenarioConfig;
+use riskmerge_suite::bridge_params::BridgeParams;
 use riskmerge_suite::embedded::load_embedded;
-use serde::{Deserialize, Serialize};
-
-/// The run keys of sim_bridge's own section (beside the scenario configuration).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct BridgeParams {
-    /// The AV's decision strategy (`risk`, `gap50`, `gap85`, `ttc`), for the summary and the
-    /// events (the planner is given the same).
-    pub strategy: Strategy,
-    /// Traffic seed.
-    pub seed: u64,
-    /// Sensor-noise seed.
-    pub sensor_seed: u64,
-    /// What sim_bridge publishes for the AV: `ground-truth` (the exact `Surroundings`, as
-    /// the in-process runner's default) or `sensors` (raw sensors for the perception node).
-    pub perception: PerceptionKind,
-    /// A recorder runs: sim_bridge starts only once it reads every pipeline topic, so the
-    /// bag holds every message of the run.
-    pub record: bool,
-    /// Lockstep: give up when a step is not answered within this (s, wall clock).
-    pub step_timeout_s: f64,
-    /// Give up when the other nodes are not discovered within this (s, wall clock).
-    pub start_timeout_s: f64,
-    /// Lockstep: resend a step's messages when unanswered for this long (s, wall clock).
-    pub resend_s: f64,
-    /// A node heard on `/diagnostics` and then silent this long (s, wall clock) is reported
-    /// dead (check `nodes`, ERROR); nodes publish at least once a second.
-    pub node_silence_s: f64,
-    /// The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
-    /// risk configuration's), the end rule and the speed windows.
-    pub monitor: MonitorConfig,
-}
-
-impl Default for BridgeParams {
-    fn default() -> Self {
-        BridgeParams {
-            strategy: Strategy::Risk,
-            seed: 1,
-            sensor_seed: 1,
-            perception: PerceptionKind::GroundTruth,
-            record: false,
-            step_timeout_s: 10.0,
-            start_timeout_s: 30.0,
-            resend_s: 0.5,
-            node_silence_s: 3.0,
-            monitor: MonitorConfig::default(),
-        }
-    }
-}
-
-impl NodeConfig for BridgeParams {
-    const NODE_NAME: &'static str = "sim_bridge";
-
-    fn validate(&self, c: &mut Checker) {
-        let pos = Range::positive();
-        c.range("step_timeout_s", self.step_timeout_s, pos);
-        c.range("start_timeout_s", self.start_timeout_s, pos);
-        c.range("resend_s", self.resend_s, pos);
-        c.range("node_silence_s", self.node_silence_s, pos);
-        c.group("monitor", |c| self.monitor.validate(c));
-    }
-}
 
 /// Everything the node is configured with.
 pub struct Setup {
@@ -114,8 +51,8 @@ impl Setup {
 
 /// The first segments of the keys of `C`'s parameters.
 fn top_keys<C: NodeConfig + Default>() -> Result<Vec<String>, ParamError> {
-    let text = generated_defaults::<C>()?;
-    let set = ParamFile::parse(&text, "<defaults>")?.params_for(&format!("/{}", C::NODE_NAME));
+    let (text, text_name) = shipped_defaults::<C>()?;
+    let set = ParamFile::parse(&text, &text_name)?.params_for(&format!("/{}", C::NODE_NAME));
     let mut tops: Vec<String> = set
         .iter()
         .map(|(k, _)| k.split('.').next().unwrap_or(k).to_owned())
@@ -143,16 +80,13 @@ fn take_keys(set: &mut ParamSet, tops: &[String]) -> ParamSet {
 
 /// The parameters of node `fqn` (plain name `name`).
 pub fn configure_for(fqn: &str, name: &str, ros_args: &RosArgs) -> Result<Setup, NodeError> {
-    let defaults = (
-        riskmerge_sim_bridge::DEFAULT_PARAM_FILE,
-        riskmerge_sim_bridge::DEFAULT_PARAM_FILE_NAME,
-    );
+    let (text, text_name) = shipped_defaults::<ScenarioConfig>()?;
     let mut set = merged(
         ros_args,
         fqn,
         name,
         ScenarioConfig::NODE_NAME,
-        defaults,
+        (&text, &text_name),
         ScenarioConfig::TAG_KEY,
     )?;
     let suite = from_params::<SuiteParams>(&take_group(&mut set, "suite"))?;
@@ -162,10 +96,9 @@ pub fn configure_for(fqn: &str, name: &str, ros_args: &RosArgs) -> Result<Setup,
     let run_set = take_keys(&mut set, &top_keys::<BridgeParams>()?);
     let run = from_params::<BridgeParams>(&run_set)?;
     let sim = from_params::<ScenarioConfig>(&set)?;
-    let sensors_text = generated_defaults::<SensorsConfig>()?;
+    let (sensors_text, sensors_name) = shipped_defaults::<SensorsConfig>()?;
     // The sensors' entries only (`/sensors` of the files, `-p sensors:…`).
-    let sensors =
-        load_embedded::<SensorsConfig>(ros_args, (&sensors_text, "<SensorsConfig::default()>"))?;
+    let sensors = load_embedded::<SensorsConfig>(ros_args, (&sensors_text, &sensors_name))?;
     if !run.strategy.fits(sim.kind) {
         return Err(NodeError::Config(format!(
             "{fqn}: parameter `strategy` = {} does not apply to `kind` = {}",
@@ -224,6 +157,7 @@ pub fn check_map(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use riskmerge_run::{PerceptionKind, Strategy};
     use riskmerge_sim_bridge::{Condition, ScenarioKind};
 
     fn args(extra: &[&str]) -> RosArgs {

@@ -1,0 +1,69 @@
+//! sim_bridge's run keys ([`BridgeParams`]), beside the scenario configuration in its own
+//! `sim_bridge: ros__parameters` section. A library type (not the binary's) so that
+//! `riskmerge params gen` documents them with the scenario's keys.
+
+use riskmerge_params::{Checker, NodeConfig, Range};
+use riskmerge_run::{MonitorConfig, PerceptionKind, Strategy};
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// The run keys of sim_bridge's own section (beside the scenario configuration).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct BridgeParams {
+    /// The AV's decision strategy (`risk`, `gap50`, `gap85`, `ttc`), for the summary and the
+    /// events (the planner is given the same).
+    pub strategy: Strategy,
+    /// Traffic seed.
+    pub seed: u64,
+    /// Sensor-noise seed.
+    pub sensor_seed: u64,
+    /// What sim_bridge publishes for the AV: `ground-truth` (the exact `Surroundings`, as
+    /// the in-process runner's default) or `sensors` (raw sensors for the perception node).
+    pub perception: PerceptionKind,
+    /// A recorder runs: sim_bridge starts only once it reads every pipeline topic, so the
+    /// bag holds every message of the run.
+    pub record: bool,
+    /// Lockstep: give up when a step is not answered within this (s, wall clock).
+    pub step_timeout_s: f64,
+    /// Give up when the other nodes are not discovered within this (s, wall clock).
+    pub start_timeout_s: f64,
+    /// Lockstep: resend a step's messages when unanswered for this long (s, wall clock).
+    pub resend_s: f64,
+    /// A node heard on `/diagnostics` and then silent this long (s, wall clock) is reported
+    /// dead (check `nodes`, ERROR); nodes publish at least once a second.
+    pub node_silence_s: f64,
+    /// The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
+    /// risk configuration's), the end rule and the speed windows.
+    pub monitor: MonitorConfig,
+}
+
+impl Default for BridgeParams {
+    fn default() -> Self {
+        BridgeParams {
+            strategy: Strategy::Risk,
+            seed: 1,
+            sensor_seed: 1,
+            perception: PerceptionKind::GroundTruth,
+            record: false,
+            step_timeout_s: 10.0,
+            start_timeout_s: 30.0,
+            resend_s: 0.5,
+            node_silence_s: 3.0,
+            monitor: MonitorConfig::default(),
+        }
+    }
+}
+
+impl NodeConfig for BridgeParams {
+    const NODE_NAME: &'static str = "sim_bridge";
+
+    fn validate(&self, c: &mut Checker) {
+        let pos = Range::positive();
+        c.range("step_timeout_s", self.step_timeout_s, pos);
+        c.range("start_timeout_s", self.start_timeout_s, pos);
+        c.range("resend_s", self.resend_s, pos);
+        c.range("node_silence_s", self.node_silence_s, pos);
+        c.group("monitor", |c| self.monitor.validate(c));
+    }
+}
