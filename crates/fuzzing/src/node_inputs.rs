@@ -72,16 +72,7 @@ fn check_surroundings(s: &Surroundings) {
     ] {
         assert_finite(field, x);
     }
-    for (name, v) in [
-        ("lead", &s.lead),
-        ("lag", &s.lag),
-        ("front", &s.front),
-        ("following", &s.following),
-        ("lag2", &s.lag2),
-        ("far_lead", &s.far_lead),
-        ("far_lag", &s.far_lag),
-        ("merging", &s.merging),
-    ] {
+    for (name, v) in riskmerge_msgs::checks::neighbours(s) {
         check_vehicle(name, v);
     }
 }

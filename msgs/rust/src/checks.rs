@@ -14,10 +14,14 @@ use crate::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 /// Largest plausible bumper-to-bumper gap or relative position (m): longer than any road
 /// of the scenarios (ground truth reports neighbours at any distance).
 pub const MAX_DISTANCE_M: f64 = 10_000.0;
-/// Most negative plausible gap (m): an overlap this deep is not sensing noise.
-pub const MIN_GAP_M: f64 = -5.0;
-/// Plausible speeds (m/s): slightly negative is noise around standstill.
-pub const SPEED_RANGE_MPS: (f64, f64) = (-1.0, 100.0);
+/// Most negative plausible gap (m): a neighbour ahead of another by centre overlaps it along
+/// x by less than the longer one's length ([`MAX_LENGTH_M`]); a neighbour alongside has a
+/// gap of about minus a vehicle length, and an estimate a little beyond.
+pub const MIN_GAP_M: f64 = -MAX_LENGTH_M;
+/// Plausible speeds (m/s): negative is estimation noise around standstill (perception's
+/// filter reaches −2.5 m/s for a stopped vehicle); reversing on a freeway faster than
+/// 10 m/s is not noise.
+pub const SPEED_RANGE_MPS: (f64, f64) = (-10.0, 100.0);
 /// Largest plausible |acceleration| (m/s²): 10 g, far beyond any road vehicle (≈ 1 g) but
 /// wide enough for a tracker's transient estimate (perception's constant-acceleration
 /// filter reaches 25 m/s² for a moment after a track switch; perception saturates what it
@@ -122,6 +126,20 @@ fn vehicle(who: &'static str, v: &PerceivedVehicle) -> Result<(), Implausible> {
     within(w, "length_m", v.length_m, 0.0, MAX_LENGTH_M)
 }
 
+/// Every neighbour slot of `s` with its field name, in message order.
+pub fn neighbours(s: &Surroundings) -> [(&'static str, &PerceivedVehicle); 8] {
+    [
+        ("lead", &s.lead),
+        ("lag", &s.lag),
+        ("front", &s.front),
+        ("following", &s.following),
+        ("lag2", &s.lag2),
+        ("far_lead", &s.far_lead),
+        ("far_lag", &s.far_lag),
+        ("merging", &s.merging),
+    ]
+}
+
 /// `Ok` when `s` is plausible, else the first offending field and why.
 pub fn check_surroundings(s: &Surroundings) -> Result<(), Implausible> {
     if s.header.frame_id.is_empty() {
@@ -149,16 +167,7 @@ pub fn check_surroundings(s: &Surroundings) -> Result<(), Implausible> {
             MAX_REMAINING_M,
         )?;
     }
-    for (who, v) in [
-        ("lead", &s.lead),
-        ("lag", &s.lag),
-        ("front", &s.front),
-        ("following", &s.following),
-        ("lag2", &s.lag2),
-        ("far_lead", &s.far_lead),
-        ("far_lag", &s.far_lag),
-        ("merging", &s.merging),
-    ] {
+    for (who, v) in neighbours(s) {
         vehicle(who, v)?;
     }
     if s.lag_view_limited {
@@ -224,9 +233,9 @@ mod tests {
                 "lead.gap_m = 1000000000 is outside [-5, 10000]",
             ),
             (
-                Box::new(|s| s.lead.gap_m = -6.0),
+                Box::new(|s| s.lead.gap_m = -31.0),
                 "lead.gap_m",
-                "lead.gap_m = -6",
+                "lead.gap_m = -31",
             ),
             (
                 Box::new(|s| s.lead.speed_mps = -50.0),
@@ -244,9 +253,9 @@ mod tests {
                 "lead.relative_position.y = NaN",
             ),
             (
-                Box::new(|s| s.ego_speed_mps = -1.5),
+                Box::new(|s| s.ego_speed_mps = -11.5),
                 "ego_speed_mps",
-                "ego_speed_mps = -1.5 is outside [-1, 100]",
+                "ego_speed_mps = -11.5 is outside [-10, 100]",
             ),
             (
                 Box::new(|s| s.ego_accel_mps2 = 150.0),

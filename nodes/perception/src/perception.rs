@@ -1,6 +1,7 @@
 //! The perception stage: raw sensor messages in, `riskmerge_msgs/Surroundings` out.
 
 use riskmerge_map::MapConfig;
+use riskmerge_msgs::checks as msg_checks;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{PerceivedVehicle, Surroundings};
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
@@ -411,8 +412,8 @@ impl Perception {
                 stamp: to_ros_time(now),
                 frame_id: OUTPUT_FRAME_ID.to_owned(),
             },
-            ego_speed_mps: finite_or_zero(e.speed),
-            ego_accel_mps2: crate::roles::plausible_accel(finite_or_zero(e.accel)),
+            ego_speed_mps: plausible_speed(finite_or_zero(e.speed)),
+            ego_accel_mps2: plausible_accel(finite_or_zero(e.accel)),
             lane_index: -1,
             heading_error_rad: finite_or_zero(e.heading),
             ..Surroundings::default()
@@ -497,11 +498,35 @@ fn finite_or_zero(v: f64) -> f64 {
     if v.is_finite() { v } else { 0.0 }
 }
 
-/// A role with any non-finite field is reported absent (cannot happen with finite tracks).
+/// A role with any non-finite field is reported absent (cannot happen with finite tracks);
+/// its gap, speed and acceleration are saturated to what the stages accept
+/// (`riskmerge_msgs::checks`), so perception never publishes a `Surroundings` its readers
+/// reject: the filter's estimates may overshoot for a moment (a track switch, a vehicle
+/// standing still, a neighbour alongside).
 fn sane(v: PerceivedVehicle) -> PerceivedVehicle {
     let p = &v.relative_position;
     let ok = [v.gap_m, v.speed_mps, v.accel_mps2, p.x, p.y, p.z]
         .iter()
         .all(|x| x.is_finite());
-    if ok { v } else { PerceivedVehicle::default() }
+    if !ok {
+        return PerceivedVehicle::default();
+    }
+    PerceivedVehicle {
+        gap_m: v
+            .gap_m
+            .clamp(msg_checks::MIN_GAP_M, msg_checks::MAX_DISTANCE_M),
+        speed_mps: plausible_speed(v.speed_mps),
+        accel_mps2: plausible_accel(v.accel_mps2),
+        ..v
+    }
+}
+
+/// A speed saturated to the stages' plausible range.
+fn plausible_speed(v: f64) -> f64 {
+    v.clamp(msg_checks::SPEED_RANGE_MPS.0, msg_checks::SPEED_RANGE_MPS.1)
+}
+
+/// An acceleration saturated to the stages' plausible range.
+fn plausible_accel(a: f64) -> f64 {
+    a.clamp(-msg_checks::MAX_ACCEL_MPS2, msg_checks::MAX_ACCEL_MPS2)
 }

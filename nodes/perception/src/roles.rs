@@ -19,7 +19,6 @@
 //! nearest track ahead whose footprint reaches the merge lane before the lane's end (it has
 //! to leave that lane, and may cut in).
 
-use riskmerge_msgs::checks::MAX_ACCEL_MPS2;
 use riskmerge_msgs::geometry_msgs::msg::Point;
 use riskmerge_msgs::riskmerge_msgs::msg::PerceivedVehicle;
 use riskmerge_sensors::frames::rotate;
@@ -104,12 +103,6 @@ pub fn occupies(map: &MapConfig, y: f64, half_width: f64, lane: u8) -> bool {
         && (y - f64::from(lane) * w).abs() < w / 2.0 + half_width
 }
 
-/// `a` saturated to what the stages accept ([`MAX_ACCEL_MPS2`]): the filter's estimate may
-/// overshoot for a moment after a track switch (NaN stays NaN).
-pub fn plausible_accel(a: f64) -> f64 {
-    a.clamp(-MAX_ACCEL_MPS2, MAX_ACCEL_MPS2)
-}
-
 fn perceived(t: &TrackEstimate, gap: f64, ego: &EgoView) -> PerceivedVehicle {
     let (x, y) = rotate(t.s, t.l, -ego.heading);
     PerceivedVehicle {
@@ -117,7 +110,7 @@ fn perceived(t: &TrackEstimate, gap: f64, ego: &EgoView) -> PerceivedVehicle {
         track_id: t.id,
         gap_m: gap,
         speed_mps: ego.speed_along + t.vs,
-        accel_mps2: plausible_accel(ego.accel + t.a_s),
+        accel_mps2: ego.accel + t.a_s,
         relative_position: Point { x, y, z: 0.0 },
         length_m: t.length,
     }
