@@ -15,7 +15,11 @@
 //! [`spin`] is the loop over DDS: it waits on the subscriptions (and a tick, and shutdown),
 //! feeds [`Cycles`], runs the node's [`Node::cycle`] for every ready stamp, re-publishes on
 //! a repeat, counts malformed samples, and publishes `/diagnostics` after every wake with
-//! the node's fail-safe reason.
+//! the node's fail-safe reason. A sample stamped beyond the node's clock +
+//! `suite.max_future_s` is rejected before any bookkeeping ([`too_far_ahead`]); a node whose
+//! clock went back behind its last processed stamp forgets its progress
+//! ([`latched_ahead`]); real-time silence is judged by the monotonic clock too
+//! ([`Runtime::quiet_s`]).
 
 use std::time::{Duration, Instant};
 
@@ -200,6 +204,14 @@ impl<P, S: Clone, O> Cycles<P, S, O> {
         self.waiting_since = None;
     }
 
+    /// Forgets everything processed and buffered (the clock jumped back behind the last
+    /// processed stamp: see [`latched_ahead`]).
+    pub fn reset(&mut self) {
+        self.progress = Progress::default();
+        self.join = Join::default();
+        self.waiting_since = None;
+    }
+
     /// The last processed stamp and its outputs.
     pub fn last(&self) -> Option<(i64, &O)> {
         let k = self.progress.last_stamp()?;
@@ -263,6 +275,29 @@ pub struct Inputs<'a, N: Node> {
     pub pairing: Pairing,
     /// The tick period (timeouts, resends, diagnostics).
     pub tick: Duration,
+    /// How far ahead of the node's clock a stamp may be (`suite.max_future_s`, in ns):
+    /// beyond it a sample of either stream is rejected ([`too_far_ahead`]).
+    pub max_future_ns: i64,
+}
+
+/// Whether the last processed stamp `last_ns` lies beyond `clock_ns + max_future_ns`: the
+/// node processed a stamp its clock has since gone back behind (a `/clock` that jumped
+/// ahead and back, the clock itself being the input). Then the node forgets its progress
+/// ([`Cycles::reset`]), as ROS 2 resets on a backward time jump; otherwise every later
+/// input would be "old" until the clock caught up.
+pub fn latched_ahead(last_ns: Option<i64>, clock_ns: Option<i64>, max_future_ns: i64) -> bool {
+    last_ns.is_some_and(|l| too_far_ahead(l, clock_ns, max_future_ns).is_some())
+}
+
+/// How far stamp `ns` lies beyond `clock_ns + max_future_ns` (ns), when it does: such a
+/// sample is rejected at the boundary, so one far-future stamp can never latch a node's
+/// progress (every later sample would be "old"). `clock_ns: None` (a simulated clock that
+/// has not ticked yet) accepts every stamp: there is nothing to judge by, and nothing has
+/// been processed whose progress a stamp could latch beyond what the next `/clock` shows.
+pub fn too_far_ahead(ns: i64, clock_ns: Option<i64>, max_future_ns: i64) -> Option<i64> {
+    let now = clock_ns?;
+    let ahead = ns.saturating_sub(now);
+    (ahead > max_future_ns).then_some(ahead)
 }
 
 /// Runs `node` on `inputs` until shutdown; publishes `/diagnostics` after every wake and
@@ -274,6 +309,11 @@ pub fn spin<N: Node>(
     shutdown: &Shutdown,
 ) -> Result<u64, NodeError> {
     let mut cycles: Cycles<N::Primary, N::Secondary, N::Output> = Cycles::new(inputs.pairing);
+    // One far-future `/clock` sample must not move the node's time (riskmerge_ros's
+    // JumpGuard): the same bound as for the inputs' stamps.
+    if let Some(sim) = rt.clock.sim() {
+        sim.guard_jumps(inputs.max_future_ns);
+    }
     let mut ticker = Ticker::new(inputs.tick);
     let primary_topic = inputs.primary.topic().to_owned();
     loop {
@@ -294,6 +334,20 @@ pub fn spin<N: Node>(
             Woke::First(Err(e)) | Woke::Second(Err(e)) => rt.read_error(&e),
             Woke::First(Ok((p, _))) => {
                 let k = stamp_ns(p.stamp());
+                let last = cycles.last().map(|(l, _)| l);
+                if latched_ahead(last, rt.clock_ns(), inputs.max_future_ns) {
+                    cycles.reset();
+                    rt.warn(
+                        "jump",
+                        "the clock went back behind the last processed stamp: progress reset",
+                    );
+                }
+                if let Some(ahead) = too_far_ahead(k, rt.clock_ns(), inputs.max_future_ns) {
+                    rt.future_input(&primary_topic, ahead);
+                    let why = node.fail_safe(rt, cycles.last());
+                    rt.report(why.as_deref())?;
+                    continue;
+                }
                 match cycles.primary(k, p, Instant::now()) {
                     Primary::Fresh => {}
                     Primary::Old => rt.old_input(&primary_topic),
@@ -304,13 +358,18 @@ pub fn spin<N: Node>(
                 }
             }
             Woke::Second(Ok((s, _))) => {
-                if let Some(s) = node.admit_secondary(rt, s) {
+                let k = stamp_ns(s.stamp());
+                if let Some(ahead) = too_far_ahead(k, rt.clock_ns(), inputs.max_future_ns) {
+                    let topic = inputs.secondary.map_or("", |b| b.topic()).to_owned();
+                    rt.future_input(&topic, ahead);
+                } else if let Some(s) = node.admit_secondary(rt, s) {
                     cycles.secondary(stamp_ns(s.stamp()), s);
                 }
             }
         }
         while let Some((k, p, s)) = cycles.next(Instant::now()) {
             rt.counters.processed += 1;
+            rt.cycle_started();
             let o = node.cycle(rt, k, p, s)?;
             cycles.done(k, o);
         }
@@ -324,6 +383,37 @@ pub fn spin<N: Node>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stamps_beyond_the_future_bound_are_rejected_and_an_unset_clock_judges_none() {
+        let s = 1_000_000_000; // the node's clock: 1 s
+        let bound = 500_000_000;
+        assert_eq!(too_far_ahead(s + bound, Some(s), bound), None, "exactly the bound");
+        assert_eq!(too_far_ahead(s + bound + 1, Some(s), bound), Some(bound + 1));
+        assert_eq!(too_far_ahead(0, Some(s), bound), None, "old is not future");
+        assert_eq!(too_far_ahead(i64::MAX, Some(-5), bound), Some(i64::MAX));
+        assert_eq!(too_far_ahead(i64::MAX, None, bound), None);
+        assert!(!latched_ahead(None, Some(s), bound));
+        assert!(!latched_ahead(Some(s + bound), Some(s), bound));
+        assert!(latched_ahead(Some(s + bound + 1), Some(s), bound));
+        assert!(!latched_ahead(Some(i64::MAX), None, bound));
+    }
+
+    #[test]
+    fn a_reset_forgets_a_latched_far_future_stamp() {
+        let now = t0();
+        let far = 1_000_000_000_000;
+        let mut c: Cycles<&str, u32, u32> = Cycles::new(Pairing::Single);
+        assert_eq!(c.primary(far, "far", now), Primary::Fresh);
+        assert_eq!(c.next(now), Some((far, "far", None)));
+        c.done(far, 1);
+        // Latched: every normal stamp is now "old".
+        assert_eq!(c.primary(20, "p20", now), Primary::Old);
+        c.reset();
+        assert_eq!(c.last(), None);
+        assert_eq!(c.primary(20, "p20", now), Primary::Fresh);
+        assert_eq!(c.next(now), Some((20, "p20", None)));
+    }
 
     fn t0() -> Instant {
         Instant::now()

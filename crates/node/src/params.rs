@@ -38,6 +38,11 @@ pub struct SuiteParams {
     pub clock_mode: ClockMode,
     /// Real-time step rate (Hz): sim_bridge's step rate, the controller's hold period.
     pub rate_hz: f64,
+    /// How far ahead of the node's clock an input's stamp may be (s): a stamp beyond `now +
+    /// max_future_s` is rejected at the boundary (counted, never processed, never advancing
+    /// the node's progress), whatever the message type. Several steps of `rate_hz`, so a
+    /// node whose `/clock` lags a step behind its inputs still accepts them.
+    pub max_future_s: f64,
 }
 
 impl Default for SuiteParams {
@@ -45,6 +50,7 @@ impl Default for SuiteParams {
         SuiteParams {
             clock_mode: ClockMode::Lockstep,
             rate_hz: 50.0,
+            max_future_s: 0.5,
         }
     }
 }
@@ -54,6 +60,7 @@ impl NodeConfig for SuiteParams {
 
     fn validate(&self, c: &mut Checker) {
         c.range("rate_hz", self.rate_hz, Range::closed(1.0, 1000.0));
+        c.range("max_future_s", self.max_future_s, Range::closed(0.01, 60.0));
     }
 }
 

@@ -20,6 +20,8 @@ pub struct Counters {
     pub malformed: u64,
     /// Cycles run on a fail-safe input.
     pub fail_safe: u64,
+    /// Inputs stamped beyond the node's clock + `suite.max_future_s` (rejected).
+    pub future: u64,
 }
 
 /// Clock, diagnostics and warnings of one node.
@@ -31,6 +33,7 @@ pub struct Runtime {
     /// Input counters.
     pub counters: Counters,
     target: String,
+    last_cycle: Option<Instant>,
 }
 
 impl Runtime {
@@ -42,7 +45,44 @@ impl Runtime {
             throttle: Throttle::new(Duration::from_secs(1)),
             counters: Counters::default(),
             target: node.name().to_owned(),
+            last_cycle: None,
         })
+    }
+
+    /// The node clock now (ns), `None` while a simulated clock has received no `/clock`.
+    pub fn clock_ns(&self) -> Option<i64> {
+        match self.clock.sim() {
+            Some(sim) => {
+                sim.poll();
+                sim.latest().map(|t| t.nanos())
+            }
+            None => Some(self.clock.now().nanos()),
+        }
+    }
+
+    /// Notes that a cycle starts now (monotonic clock).
+    pub fn cycle_started(&mut self) {
+        self.last_cycle = Some(Instant::now());
+    }
+
+    /// Seconds on the monotonic clock since the last cycle started (`None` before the
+    /// first): real-time silence is judged by it, so a `/clock` that stops does not hide a
+    /// silent input.
+    pub fn quiet_s(&self) -> Option<f64> {
+        self.last_cycle.map(|t| t.elapsed().as_secs_f64())
+    }
+
+    /// Counts and reports an input stamped `ahead_ns` beyond the node's clock + the bound.
+    pub fn future_input(&mut self, what: &str, ahead_ns: i64) {
+        self.counters.future += 1;
+        self.counters.rejected += 1;
+        self.warn(
+            "future",
+            &format!(
+                "{what}: stamp {:.3} s ahead of the node clock (beyond suite.max_future_s); rejected",
+                ahead_ns as f64 * 1e-9
+            ),
+        );
     }
 
     /// A rate-limited WARN (one per second per `key`).
@@ -86,6 +126,7 @@ impl Runtime {
                 .with("repeats", c.repeats)
                 .with("old", c.old)
                 .with("rejected", c.rejected)
+                .with("future", c.future)
                 .with("malformed", c.malformed)
                 .with("fail_safe_cycles", c.fail_safe),
         );

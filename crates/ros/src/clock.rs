@@ -81,9 +81,60 @@ impl ClockPublisher {
     }
 }
 
+/// Guards the node clock against a single far-future `/clock` sample: a sample more than
+/// `max_jump_ns` ahead of the current time is held back as a candidate and taken only when
+/// the next sample confirms the new timeline (is at or after it); a sample back near the
+/// current time discards the candidate. So one bad sample never moves the node's time (and
+/// with it every freshness judgement) far ahead, while a real jump (a bag replay seeking
+/// forward) is taken one sample late. Backward jumps are taken at once (and counted).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JumpGuard {
+    max_jump_ns: Option<i64>,
+    pending: Option<RosTime>,
+    spikes: u64,
+}
+
+impl JumpGuard {
+    /// A guard holding back forward jumps beyond `max_jump_ns` (`None`: none held back).
+    pub fn new(max_jump_ns: Option<i64>) -> Self {
+        JumpGuard {
+            max_jump_ns,
+            ..JumpGuard::default()
+        }
+    }
+
+    /// Whether sample `t` becomes the node's time, given the current time `current`.
+    pub fn admit(&mut self, current: Option<RosTime>, t: RosTime) -> bool {
+        let (Some(cur), Some(max)) = (current, self.max_jump_ns) else {
+            return true;
+        };
+        if t.nanos().saturating_sub(cur.nanos()) <= max {
+            self.pending = None;
+            return true;
+        }
+        match self.pending {
+            Some(p) if t >= p => {
+                self.pending = None;
+                true
+            }
+            _ => {
+                self.pending = Some(t);
+                self.spikes += 1;
+                false
+            }
+        }
+    }
+
+    /// Samples held back so far.
+    pub fn held_back(&self) -> u64 {
+        self.spikes
+    }
+}
+
 #[derive(Debug, Default)]
 struct SimState {
     latest: Option<RosTime>,
+    guard: JumpGuard,
 }
 
 /// Simulated time from `/clock`.
@@ -110,11 +161,30 @@ impl SimClock {
         })
     }
 
+    /// Holds back forward jumps beyond `max_jump_ns` until a second sample confirms them
+    /// ([`JumpGuard`]).
+    pub fn guard_jumps(&self, max_jump_ns: i64) {
+        let mut state = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        state.guard = JumpGuard::new(Some(max_jump_ns));
+    }
+
+    /// `/clock` samples held back as far-future spikes so far.
+    pub fn held_back(&self) -> u64 {
+        self.state
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .guard
+            .held_back()
+    }
+
     fn record(&self, state: &mut SimState, t: RosTime) {
+        self.received.fetch_add(1, Ordering::Relaxed);
+        if !state.guard.admit(state.latest, t) {
+            return;
+        }
         if state.latest.is_some_and(|prev| t < prev) {
             self.backward_jumps.fetch_add(1, Ordering::Relaxed);
         }
-        self.received.fetch_add(1, Ordering::Relaxed);
         state.latest = Some(t);
     }
 
@@ -127,7 +197,7 @@ impl SimClock {
                 Ok(Some((msg, _))) => {
                     let t = from_msg_time(&msg.clock);
                     self.record(&mut state, t);
-                    newest = Some(t);
+                    newest = state.latest;
                 }
                 Ok(None) => return newest,
                 Err(e) => log::debug!("{e}"),
@@ -249,6 +319,22 @@ mod tests {
         let err = use_sim_time(&set).unwrap_err();
         assert!(err.is_config_error());
         assert!(err.to_string().contains("use_sim_time"), "{err}");
+    }
+
+    #[test]
+    fn one_far_future_sample_is_held_back_and_a_confirmed_jump_taken() {
+        let s = |x: f64| RosTime::from_nanos((x * 1e9) as i64);
+        let mut g = JumpGuard::new(Some(500_000_000));
+        assert!(g.admit(None, s(20.0)), "the first sample is the time");
+        assert!(g.admit(Some(s(20.0)), s(20.5)), "within the bound");
+        assert!(!g.admit(Some(s(20.5)), s(1e6)), "a spike is held back");
+        assert!(g.admit(Some(s(20.5)), s(20.52)), "back to normal: the spike is gone");
+        assert!(!g.admit(Some(s(20.52)), s(25.0)), "a jump is held back once");
+        assert!(g.admit(Some(s(20.52)), s(25.02)), "and taken when the next sample confirms it");
+        assert!(g.admit(Some(s(25.02)), s(3.0)), "backward jumps are taken (and counted)");
+        assert_eq!(g.held_back(), 2);
+        let mut off = JumpGuard::new(None);
+        assert!(off.admit(Some(s(1.0)), s(1e6)));
     }
 
     #[test]

@@ -139,9 +139,7 @@ impl Stack {
         Ok(Stack {
             risk: RiskStage::new(cfg.risk.clone())?,
             planner,
-            // TODO(map): the lane width comes from `riskmerge_map::MapConfig` once that
-            // crate is on this branch; until then from the scenario's road.
-            controller: ControllerStage::new(&cfg.controller, sim.road().lane_width)?,
+            controller: ControllerStage::new(&cfg.controller, &sim.road().map)?,
         })
     }
 

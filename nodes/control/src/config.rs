@@ -186,6 +186,46 @@ impl FailSafeConfig {
     }
 }
 
+/// Bounds on what the controller takes from `/planner/state` ([`crate::stage`]): the
+/// acceleration override is clamped into `[accel_min_mps2, accel_max_mps2]` (METHOD §8's
+/// AV acceleration bounds, −4.6 ≤ a_AV ≤ 4 m/s²), whoever published it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerLimits {
+    /// Lowest acceleration override applied (m/s², negative: braking).
+    pub accel_min_mps2: f64,
+    /// Highest acceleration override applied (m/s²).
+    pub accel_max_mps2: f64,
+}
+
+impl Default for PlannerLimits {
+    fn default() -> Self {
+        PlannerLimits {
+            accel_min_mps2: -4.6,
+            accel_max_mps2: 4.0,
+        }
+    }
+}
+
+impl PlannerLimits {
+    /// Checks every field (the safe state's braking `safe_decel_mps2` must lie inside).
+    pub fn validate(&self, safe_decel_mps2: f64) -> Result<(), ConfigError> {
+        let (lo, hi) = (self.accel_min_mps2, self.accel_max_mps2);
+        check(
+            "planner_limits.accel_min_mps2",
+            lo,
+            (-20.0..=-safe_decel_mps2).contains(&lo),
+            "in [-20, -fail_safe.safe_decel_mps2] m/s²",
+        )?;
+        check(
+            "planner_limits.accel_max_mps2",
+            hi,
+            (0.0..=20.0).contains(&hi),
+            "in [0, 20] m/s²",
+        )
+    }
+}
+
 /// The whole controller configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
@@ -200,6 +240,8 @@ pub struct ControllerConfig {
     pub cut_in: CutInConfig,
     /// Missing or stale input ([`crate::stage`]).
     pub fail_safe: FailSafeConfig,
+    /// Bounds on the planner's acceleration override ([`crate::stage`]).
+    pub planner_limits: PlannerLimits,
 }
 
 /// Checks every field of the vehicle geometry.
@@ -300,7 +342,8 @@ impl ControllerConfig {
         self.idm.validate()?;
         self.mpc.validate()?;
         self.cut_in.validate(self.idm.max_decel)?;
-        self.fail_safe.validate()
+        self.fail_safe.validate()?;
+        self.planner_limits.validate(self.fail_safe.safe_decel_mps2)
     }
 }
 

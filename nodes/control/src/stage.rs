@@ -37,6 +37,11 @@
 //!    ([`Fallback::NonFiniteSafeCommand`]);
 //! 4. real time, no `Surroundings` for more than `planner_timeout_s` (perception gone):
 //!    [`ControllerStage::silence`] gives the hold command stamped `now`.
+//!
+//! What it takes from the planner is bounded, whoever published it: a state whose target
+//! lane is not a lane of the map is not followed (the safe state instead,
+//! [`PlannerFault::LaneOffMap`]); an acceleration override is clamped into
+//! `planner_limits.*` (METHOD §8's −4.6 ≤ a_AV ≤ 4 m/s², [`PlannerFault::OverrideClamped`]).
 
 use riskmerge_msgs::ackermann_msgs::msg::{AckermannDrive, AckermannDriveStamped};
 use riskmerge_msgs::builtin_interfaces::msg::Time;
@@ -49,6 +54,7 @@ use crate::cut_in::CutInConfig;
 use crate::idm::{IdmController, IdmInput};
 use crate::mpc::{LateralMpc, MpcInput};
 use riskmerge_dynamics::idm::Leader;
+use riskmerge_map::MapConfig;
 
 /// The frame of the commands the stage builds itself (the AV's body frame).
 pub const COMMAND_FRAME_ID: &str = "base_link";
@@ -77,6 +83,31 @@ pub enum Fallback {
     NonFiniteSafeCommand,
 }
 
+/// What the stage refused or bounded in the planner state it was given.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum PlannerFault {
+    /// The target lane is not a lane of the map: the safe state was used instead.
+    #[error("target_lane {lane} is not a lane of the map ({lowest}..={highest}): not followed")]
+    LaneOffMap {
+        /// The planner state's `target_lane`.
+        lane: i32,
+        /// The map's lowest lane.
+        lowest: i32,
+        /// The map's highest lane.
+        highest: i32,
+    },
+    /// The acceleration override was outside `planner_limits.*`: clamped.
+    #[error("accel_override_mps2 {asked} outside [{min}, {max}] m/s²: clamped")]
+    OverrideClamped {
+        /// What the planner asked.
+        asked: f64,
+        /// `planner_limits.accel_min_mps2`.
+        min: f64,
+        /// `planner_limits.accel_max_mps2`.
+        max: f64,
+    },
+}
+
 /// One control cycle's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ControlStep {
@@ -87,6 +118,8 @@ pub struct ControlStep {
     pub planner_silent: bool,
     /// Set when the command is not the normal one.
     pub fallback: Option<Fallback>,
+    /// Set when the planner state was refused or bounded.
+    pub planner_fault: Option<PlannerFault>,
 }
 
 /// The controller stage (IDM + cut-in limit + MPC, with its fail-safe policies).
@@ -97,7 +130,9 @@ pub struct ControllerStage {
     cut_in: CutInConfig,
     planner_timeout_ns: i64,
     safe_decel_mps2: f64,
+    limits: crate::config::PlannerLimits,
     lane_width_m: f64,
+    lanes: (i32, i32),
     dt: f64,
     last_input_ns: Option<i64>,
 }
@@ -115,9 +150,10 @@ fn finite(c: &AckermannDriveStamped) -> bool {
 }
 
 impl ControllerStage {
-    /// A controller for roads of lane width `lane_width_m` (the map's `map.lane_width_m`).
-    pub fn new(cfg: &ControllerConfig, lane_width_m: f64) -> Result<Self, ConfigError> {
+    /// A controller for the road of `map` (its lane width and lanes).
+    pub fn new(cfg: &ControllerConfig, map: &MapConfig) -> Result<Self, ConfigError> {
         cfg.validate()?;
+        let lane_width_m = map.lane_width_m;
         crate::config::check(
             "map.lane_width_m",
             lane_width_m,
@@ -130,7 +166,9 @@ impl ControllerStage {
             cut_in: cfg.cut_in,
             planner_timeout_ns: (cfg.fail_safe.planner_timeout_s * NANOS_PER_S) as i64,
             safe_decel_mps2: cfg.fail_safe.safe_decel_mps2,
+            limits: cfg.planner_limits,
             lane_width_m,
+            lanes: (i32::from(map.lowest_lane), i32::from(map.highest_lane)),
             dt: cfg.mpc.dt,
             last_input_ns: None,
         })
@@ -173,9 +211,17 @@ impl ControllerStage {
     pub fn step(&mut self, s: &Surroundings, p: Option<&PlannerState>, now: &Time) -> ControlStep {
         self.last_input_ns = Some(nanos(&s.header.stamp));
         let planner_silent = !self.planner_fresh(p, now);
+        let (lo, hi) = self.lanes;
+        let mut planner_fault = p
+            .filter(|p| !planner_silent && !(lo..=hi).contains(&p.target_lane))
+            .map(|p| PlannerFault::LaneOffMap {
+                lane: p.target_lane,
+                lowest: lo,
+                highest: hi,
+            });
         let safe;
         let state = match p {
-            Some(p) if !planner_silent => p,
+            Some(p) if !planner_silent && planner_fault.is_none() => p,
             _ => {
                 safe = self.safe_state(s);
                 &safe
@@ -187,7 +233,20 @@ impl ControllerStage {
                 command: self.hold(s.header.clone()),
                 planner_silent,
                 fallback: Some(Fallback::Implausible(e)),
+                planner_fault,
             };
+        }
+        let lim = self.limits;
+        let asked = state.accel_override_mps2;
+        if state.has_accel_override
+            && asked.is_finite()
+            && !(lim.accel_min_mps2..=lim.accel_max_mps2).contains(&asked)
+        {
+            planner_fault = Some(PlannerFault::OverrideClamped {
+                asked,
+                min: lim.accel_min_mps2,
+                max: lim.accel_max_mps2,
+            });
         }
         let c = self.command(s, state);
         if finite(&c) {
@@ -195,6 +254,7 @@ impl ControllerStage {
                 command: c,
                 planner_silent,
                 fallback: None,
+                planner_fault,
             };
         }
         let c = self.command(s, &self.safe_state(s));
@@ -207,16 +267,19 @@ impl ControllerStage {
             command,
             planner_silent,
             fallback: Some(fallback),
+            planner_fault,
         }
     }
 
     /// Real time, on the node's timer at `now`: the hold command (stamped `now`, frame
     /// [`COMMAND_FRAME_ID`]) when the last `Surroundings` the stage answered is more than
-    /// `fail_safe.planner_timeout_s` older than `now`; `None` before the first one or
-    /// while they come.
-    pub fn silence(&self, now: &Time) -> Option<AckermannDriveStamped> {
+    /// `fail_safe.planner_timeout_s` older than `now`, or when `quiet_s` (seconds since the
+    /// last cycle on the caller's monotonic clock) exceeds it (a `/clock` that stopped
+    /// cannot hide the silence); `None` before the first one or while they come.
+    pub fn silence(&self, now: &Time, quiet_s: Option<f64>) -> Option<AckermannDriveStamped> {
         let quiet = nanos(now) - self.last_input_ns?;
-        (quiet > self.planner_timeout_ns).then(|| {
+        let wall = quiet_s.map_or(i64::MIN, |q| (q * NANOS_PER_S) as i64);
+        (quiet.max(wall) > self.planner_timeout_ns).then(|| {
             self.hold(Header {
                 stamp: now.clone(),
                 frame_id: COMMAND_FRAME_ID.to_owned(),
@@ -254,7 +317,9 @@ impl ControllerStage {
     /// The normal command for `s` following planner state `p`.
     fn command(&mut self, s: &Surroundings, p: &PlannerState) -> AckermannDriveStamped {
         let accel = if p.has_accel_override && p.accel_override_mps2.is_finite() {
+            let lim = self.limits;
             p.accel_override_mps2
+                .clamp(lim.accel_min_mps2, lim.accel_max_mps2)
         } else {
             self.idm_accel(s, p)
         };

@@ -1,4 +1,5 @@
 use super::*;
+use riskmerge_map::MapConfig;
 use riskmerge_dynamics::bicycle::{BicycleParams, BicycleState};
 
 const W: f64 = 3.7;
@@ -36,8 +37,16 @@ fn planner(k: i64, target_lane: i32) -> PlannerState {
     p
 }
 
+/// The merge road (lanes 0..=3) with lane width `w`.
+fn map(w: f64) -> MapConfig {
+    MapConfig {
+        lane_width_m: w,
+        ..MapConfig::merge()
+    }
+}
+
 fn stage() -> ControllerStage {
-    ControllerStage::new(&ControllerConfig::default(), W).expect("valid")
+    ControllerStage::new(&ControllerConfig::default(), &map(W)).expect("valid")
 }
 
 /// The shipped fail-safe deceleration, read from the parameter file (not from the code).
@@ -124,24 +133,68 @@ fn an_implausible_surroundings_gives_hold() {
 }
 
 #[test]
-fn a_non_finite_command_is_replaced_by_the_safe_command() {
+fn an_override_beyond_method_8s_bounds_is_clamped() {
+    // METHOD §8: −4.6 ≤ a_AV ≤ 4 m/s², whoever asks for more.
+    for (asked, applied) in [(1e300, 4.0), (9.0, 4.0), (-30.0, -4.6), (-4.6, -4.6), (3.9, 3.9)] {
+        let mut c = stage();
+        let mut p = planner(0, 1);
+        p.has_accel_override = true;
+        p.accel_override_mps2 = asked;
+        let out = c.step(&surroundings(0), Some(&p), &at(0));
+        assert_eq!(out.fallback, None, "{asked}");
+        assert!(
+            (f64::from(out.command.drive.acceleration) - applied).abs() < 1e-6,
+            "{asked}: {:?}",
+            out.command.drive
+        );
+        let clamped = applied != asked;
+        assert_eq!(
+            matches!(out.planner_fault, Some(PlannerFault::OverrideClamped { .. })),
+            clamped,
+            "{asked}: {:?}",
+            out.planner_fault
+        );
+    }
+}
+
+#[test]
+fn a_target_lane_off_the_map_is_not_followed() {
+    // The merge road has lanes 0..=3: lane 4 and lane -1 do not exist.
+    for lane in [4, -1, 99] {
+        let mut c = stage();
+        let out = c.step(&surroundings(0), Some(&planner(0, lane)), &at(0));
+        assert_eq!(
+            out.planner_fault,
+            Some(PlannerFault::LaneOffMap {
+                lane,
+                lowest: 0,
+                highest: 3
+            })
+        );
+        // The safe state: the current lane (1) kept, braking at the shipped deceleration.
+        assert!(
+            (f64::from(out.command.drive.acceleration) + shipped_safe_decel()).abs() < 1e-6,
+            "{:?}",
+            out.command.drive
+        );
+        assert!(out.command.drive.steering_angle.abs() < 1e-6);
+    }
     let mut c = stage();
-    let mut p = planner(0, 1);
-    p.has_accel_override = true;
-    p.accel_override_mps2 = 1e300; // finite, but not as the f32 of the message
-    let out = c.step(&surroundings(0), Some(&p), &at(0));
-    assert_eq!(out.fallback, Some(Fallback::NonFiniteCommand));
-    assert_eq!(out.command.drive.acceleration, -shipped_safe_decel() as f32);
+    let out = c.step(&surroundings(0), Some(&planner(0, 3)), &at(0));
+    assert_eq!(out.planner_fault, None, "lane 3 exists");
 }
 
 #[test]
 fn perception_silence_gives_hold_stamped_now() {
     let mut c = stage();
-    assert_eq!(c.silence(&at(100)), None, "nothing heard yet: not silent");
+    assert_eq!(c.silence(&at(100), None), None, "nothing heard yet: not silent");
     c.step(&surroundings(0), Some(&planner(0, 1)), &at(0));
-    assert_eq!(c.silence(&time(100_100_000_000)), None);
+    assert_eq!(c.silence(&time(100_100_000_000), None), None);
+    assert_eq!(c.silence(&at(0), Some(0.1)), None);
+    // `/clock` stopped at the last stamp; the monotonic clock went on: silent.
+    assert!(c.silence(&at(0), Some(0.100_001)).is_some_and(|h| is_hold(&h)));
     let now = time(100_100_000_001);
-    let h = c.silence(&now).expect("silent");
+    let h = c.silence(&now, Some(0.0)).expect("silent");
     assert!(is_hold(&h));
     assert_eq!(h.header.stamp, now);
     assert_eq!(h.header.frame_id, "base_link");
@@ -149,11 +202,11 @@ fn perception_silence_gives_hold_stamped_now() {
 
 #[test]
 fn a_bad_lane_width_is_a_configuration_error() {
-    let e = ControllerStage::new(&ControllerConfig::default(), 0.0).expect_err("zero width");
+    let e = ControllerStage::new(&ControllerConfig::default(), &map(0.0)).expect_err("zero width");
     assert!(e.to_string().contains("map.lane_width_m"), "{e}");
     let mut cfg = ControllerConfig::default();
     cfg.fail_safe.planner_timeout_s = 0.0;
-    let e = ControllerStage::new(&cfg, W).expect_err("zero timeout");
+    let e = ControllerStage::new(&cfg, &map(W)).expect_err("zero timeout");
     assert!(e.to_string().contains("fail_safe.planner_timeout_s"), "{e}");
 }
 

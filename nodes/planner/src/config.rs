@@ -107,6 +107,11 @@ pub struct MergeConfig {
     pub zone_length_m: f64,
     /// Critical gaps of the gap-based strategies.
     pub critical_gaps: CriticalGaps,
+    /// The `risk` strategy's threshold: merge when both posteriors are below it (METHOD §4,
+    /// 0.5). The planner's own setting: a `/risk/merge` whose `threshold` differs (another
+    /// risk configuration, or a hostile publisher) is reported and treated as unsafe. Set
+    /// it equal to risk_assessment's `merge.threshold`.
+    pub risk_threshold: f64,
     /// Kinematic feasibility gate on every strategy's "safe" ([`crate::merge::feasibility`]).
     pub feasibility: FeasibilityConfig,
 }
@@ -223,6 +228,7 @@ impl Default for PlannerConfig {
                         lag_m: 35.0,
                     },
                 },
+                risk_threshold: 0.5,
                 feasibility: FeasibilityConfig {
                     enabled: true,
                     max_decel_mps2: 4.6,
@@ -283,6 +289,7 @@ impl NodeConfig for PlannerConfig {
                 c.range("hidden_lag_speed_mps", f.hidden_lag_speed_mps, nonneg);
             });
             c.range("zone_length_m", m.zone_length_m, pos);
+            c.range("risk_threshold", m.risk_threshold, Range::closed(0.0, 1.0));
             let differ = m.merge_lane != m.target_lane;
             c.rule("target_lane", m.target_lane, differ, "!= merge.merge_lane");
             c.group("critical_gaps", |c| {

@@ -107,8 +107,9 @@ pub struct MergeRiskView {
     pub lead: SideRiskView,
     /// Lag side.
     pub lag: SideRiskView,
-    /// Risk threshold the posteriors are compared against (risk_assessment's
-    /// `merge.threshold`, 0.5 in the dissertation): one setting, owned by the risk node.
+    /// Risk threshold the risk node compared the posteriors against (its
+    /// `merge.threshold`); the planner decides at its own `merge.risk_threshold` and
+    /// refuses a risk whose threshold differs ([`Invalid::ThresholdMismatch`]).
     pub threshold: f64,
 }
 
@@ -179,6 +180,20 @@ pub enum Invalid {
         field: String,
         /// Its value.
         value: f64,
+    },
+    /// The merge risk was compared against another threshold than the planner's.
+    #[error("threshold {sent} differs from the planner's merge.risk_threshold {own}")]
+    ThresholdMismatch {
+        /// `MergeRisk.threshold`.
+        sent: f64,
+        /// The planner's `merge.risk_threshold`.
+        own: f64,
+    },
+    /// The merge risk says no vehicle on a side where the surroundings have one.
+    #[error("{side}: no vehicle seen, but the surroundings have one")]
+    UnseenSide {
+        /// `lead` or `lag`.
+        side: String,
     },
 }
 

@@ -197,10 +197,13 @@ impl PlannerStage {
 
     /// Between cycles, at the node's clock `now`: why the planner is blind when the last
     /// cycle's `Surroundings` is older than the freshness bound (no cycle runs to say so
-    /// when perception is gone). `None` before the first cycle (the run has not started)
-    /// and while they come.
-    pub fn silence(&self, now: &Time) -> Option<FailSafe> {
-        let age_s = (nanos(now) - self.last_input_ns?) as f64 * 1e-9;
+    /// when perception is gone). `quiet_s`: the seconds since the last cycle on the
+    /// caller's monotonic clock, in real time (the longer of the two ages counts, so a
+    /// `/clock` that stops cannot hide the silence). `None` before the first cycle (the
+    /// run has not started) and while they come.
+    pub fn silence(&self, now: &Time, quiet_s: Option<f64>) -> Option<FailSafe> {
+        let sim_age_s = (nanos(now) - self.last_input_ns?) as f64 * 1e-9;
+        let age_s = quiet_s.map_or(sim_age_s, |q| q.max(sim_age_s));
         let max_age_s = self.cfg.max_input_age_s();
         (age_s > max_age_s).then_some(FailSafe::Silence { age_s, max_age_s })
     }
@@ -231,8 +234,12 @@ impl PlannerStage {
             Scenario::Merge => PlannerStateMsg::MODE_MERGE,
             Scenario::LaneChange => PlannerStateMsg::MODE_LANE_CHANGE,
         };
+        // Outputs carry the stamp of the cycle's input (the data they answer); `now` is
+        // when they are judged (the node's clock in real time; the same stamp in lockstep
+        // and in-process).
+        let stamp = s.map_or(now, |s| &s.header.stamp);
         let state = PlannerStateMsg {
-            header: header(now),
+            header: header(stamp),
             mode,
             state: out.state.number(),
             strategy: self.cfg.strategy_name().to_string(),
@@ -247,7 +254,7 @@ impl PlannerStage {
             .events
             .iter()
             .map(|e| ManeuverEvent {
-                header: header(now),
+                header: header(stamp),
                 event: e.kind.code(),
                 scenario: self.stage.scenario_label.clone(),
                 strategy: self.cfg.strategy_name().to_string(),
@@ -256,7 +263,7 @@ impl PlannerStage {
                 detail: out.reason.clone(),
             })
             .collect();
-        let lane_change_risk = self.lane_change_risk(&out, s, now);
+        let lane_change_risk = self.lane_change_risk(&out, s, stamp);
         StageOutput {
             state,
             events,
@@ -270,11 +277,11 @@ impl PlannerStage {
         &self,
         out: &PlannerOutput,
         s: Option<&SurroundingsMsg>,
-        now: &Time,
+        stamp: &Time,
     ) -> Option<LaneChangeRisk> {
         let lc = &self.cfg.lane_change;
         let mut msg = LaneChangeRisk {
-            header: header(now),
+            header: header(stamp),
             threshold: lc.risk_threshold,
             ttc_threshold_s: lc.ttc_threshold_s,
             risk_status: s.is_some_and(|s| risk_status(s, lc.ttc_threshold_s)),

@@ -160,11 +160,15 @@ fn silence_is_judged_by_the_callers_clock() {
     )
     .unwrap();
     let bound = st.max_input_age_s();
-    assert_eq!(st.silence(&sec_to_stamp(100.0)), None, "no cycle yet");
+    assert_eq!(st.silence(&sec_to_stamp(100.0), None), None, "no cycle yet");
     let s = surroundings(10.0, 0, Some(300.0));
     st.step(Some(&s), None, &sec_to_stamp(10.0));
-    assert_eq!(st.silence(&sec_to_stamp(10.0 + bound)), None);
-    let f = st.silence(&sec_to_stamp(12.0)).expect("silent");
+    assert_eq!(st.silence(&sec_to_stamp(10.0 + bound), None), None);
+    assert_eq!(st.silence(&sec_to_stamp(10.0), Some(bound)), None);
+    // The simulated clock stopped at the last stamp, the monotonic one went on: silent.
+    let stopped = st.silence(&sec_to_stamp(10.0), Some(bound + 0.5)).expect("silent");
+    assert!(matches!(stopped, FailSafe::Silence { age_s, .. } if (age_s - bound - 0.5).abs() < 1e-9));
+    let f = st.silence(&sec_to_stamp(12.0), Some(0.0)).expect("silent");
     assert!(matches!(f, FailSafe::Silence { age_s, max_age_s }
         if (age_s - 2.0).abs() < 1e-9 && max_age_s == bound));
     assert_eq!(

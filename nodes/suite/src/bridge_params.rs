@@ -33,6 +33,12 @@ pub struct BridgeParams {
     /// A node heard on `/diagnostics` and then silent this long (s, wall clock) is reported
     /// dead (check `nodes`, ERROR); nodes publish at least once a second.
     pub node_silence_s: f64,
+    /// Real time: the newest `/control/command` is applied while stamped at most this long
+    /// before sim_bridge's clock (s, sim time); older, the AV holds (straight wheels,
+    /// braking at `hold_decel_mps2`): the drive-by-wire watchdog.
+    pub command_timeout_s: f64,
+    /// Real time: the hold command's deceleration (m/s², positive).
+    pub hold_decel_mps2: f64,
     /// The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
     /// risk configuration's), the end rule and the speed windows.
     pub monitor: MonitorConfig,
@@ -50,6 +56,8 @@ impl Default for BridgeParams {
             start_timeout_s: 30.0,
             resend_s: 0.5,
             node_silence_s: 3.0,
+            command_timeout_s: 0.5,
+            hold_decel_mps2: 1.7,
             monitor: MonitorConfig::default(),
         }
     }
@@ -64,6 +72,8 @@ impl NodeConfig for BridgeParams {
         c.range("start_timeout_s", self.start_timeout_s, pos);
         c.range("resend_s", self.resend_s, pos);
         c.range("node_silence_s", self.node_silence_s, pos);
+        c.range("command_timeout_s", self.command_timeout_s, pos);
+        c.range("hold_decel_mps2", self.hold_decel_mps2, Range::closed(0.1, 10.0));
         c.group("monitor", |c| self.monitor.validate(c));
     }
 }

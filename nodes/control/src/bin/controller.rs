@@ -9,8 +9,8 @@
 //!
 //! Lockstep: the command of stamp t_k is computed once both inputs stamped t_k are there.
 //! Real time: every new `Surroundings` gives a command with the newest planner state.
-//! **Fail-safe**: with no planner state, or one older than `fail_safe.planner_timeout_s`,
-//! the controller keeps its current lane and decelerates at `fail_safe.safe_decel_mps2`
+//! **Fail-safe**: with no planner state, or one older than `fail_safe.planner_timeout_s`
+//! by the node's clock (real time; the cycle's stamp in lockstep), the controller keeps its current lane and decelerates at `fail_safe.safe_decel_mps2`
 //! (ERROR on `/diagnostics` until the planner is back). A non-finite command is never
 //! published: it is replaced by the same safe command. With no `Surroundings` for
 //! `fail_safe.planner_timeout_s` in real time (perception gone) it publishes the hold
@@ -59,10 +59,19 @@ impl Node for ControllerNode {
         p: Option<PlannerState>,
     ) -> Result<AckermannDriveStamped, NodeError> {
         // The stage applies the fail-safe policies (planner silence, implausible input,
-        // non-finite command); the planner state's age is judged by the surroundings' stamp
-        // it answers (lockstep: equal stamps; real time: the pairing of the receive loop).
-        let out = self.stage.step(&s, p.as_ref(), &s.header.stamp);
+        // non-finite command). The planner state's age is judged at the node's clock in
+        // real time (a late state is stale however it is stamped); in lockstep the cycle's
+        // stamp is the node's time (sim_bridge advances only once this step is answered).
+        let now = match self.clock_mode {
+            ClockMode::Lockstep => s.header.stamp.clone(),
+            ClockMode::Realtime => riskmerge_ros::clock::to_msg_time(rt.clock.now()),
+        };
+        let out = self.stage.step(&s, p.as_ref(), &now);
         self.planner_silent = out.planner_silent;
+        if let Some(f) = &out.planner_fault {
+            rt.counters.rejected += 1;
+            rt.warn("planner_state", &format!("/planner/state: {f}"));
+        }
         if self.planner_silent {
             rt.counters.fail_safe += 1;
         }
@@ -109,7 +118,7 @@ impl Node for ControllerNode {
         let stamp = riskmerge_ros::clock::to_msg_time(RosTime::from_nanos(now));
         if let Some(hold) = self
             .stage
-            .silence(&stamp)
+            .silence(&stamp, rt.quiet_s())
             .filter(|_| now > self.last_hold_ns + self.tick_ns)
         {
             self.command.publish(hold)?;
@@ -142,7 +151,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let (text, text_name) = shipped_defaults::<ControllerConfig>()?;
     let loaded = load::<ControllerConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     let map = loaded.map(&fqn)?;
-    let stage = ControllerStage::new(&loaded.config, map.lane_width_m)
+    let stage = ControllerStage::new(&loaded.config, &map)
         .map_err(|e| NodeError::stage_config(NAME, e))?;
     let timeout_ns = (loaded.config.fail_safe.planner_timeout_s * 1e9) as i64;
     let node = &mut ns.node;
@@ -170,6 +179,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         secondary: Some(&planner),
         pairing: Pairing::for_mode(loaded.suite.clock_mode, None, Some(timeout_ns)),
         tick: Duration::from_millis(20),
+        max_future_ns: (loaded.suite.max_future_s * 1e9) as i64,
     };
     let cycles = spin(&mut me, &mut rt, inputs, &ns.shutdown)?;
     log::info!("stopping after {cycles} cycles");

@@ -168,6 +168,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         secondary: None,
         pairing: Pairing::Single,
         tick: Duration::from_millis(100),
+        max_future_ns: (loaded.suite.max_future_s * 1e9) as i64,
     };
     let cycles = spin(&mut me, &mut rt, inputs, &ns.shutdown)?;
     log::info!("stopping after {cycles} cycles");

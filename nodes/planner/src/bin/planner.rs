@@ -122,7 +122,14 @@ impl Node for PlannerNode {
     ) -> Result<StageOutput, NodeError> {
         // The stage replaces an implausible message by "nothing known" (the cycle of its
         // stamp still runs, fail-safe, so lockstep goes on) and says why.
-        let o = self.stage.step(Some(&s), risk.as_ref(), &s.header.stamp);
+        // Freshness is judged at the node's clock in real time, never by the input's own
+        // stamp (a late `Surroundings` is stale however it is stamped); in lockstep the
+        // cycle's stamp is the node's time (sim_bridge advances only once it is answered).
+        let now = match self.clock_mode {
+            ClockMode::Lockstep => s.header.stamp.clone(),
+            ClockMode::Realtime => riskmerge_ros::clock::to_msg_time(rt.clock.now()),
+        };
+        let o = self.stage.step(Some(&s), risk.as_ref(), &now);
         if let Some(e) = &o.rejected {
             rt.counters.rejected += 1;
             rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
@@ -154,7 +161,7 @@ impl Node for PlannerNode {
         let silent = match self.clock_mode {
             ClockMode::Realtime => {
                 let now = riskmerge_ros::clock::to_msg_time(rt.clock.now());
-                self.stage.silence(&now).map(|f| f.to_string())
+                self.stage.silence(&now, rt.quiet_s()).map(|f| f.to_string())
             }
             ClockMode::Lockstep => None,
         };
@@ -208,6 +215,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
             None,
         ),
         tick: Duration::from_millis(20),
+        max_future_ns: (loaded.suite.max_future_s * 1e9) as i64,
     };
     let cycles = spin(&mut me, &mut rt, inputs, &ns.shutdown)?;
     log::info!("stopping after {cycles} cycles");

@@ -20,7 +20,7 @@
 //! is still reported. A step whose `now` is earlier than the previous one changes nothing.
 
 use crate::config::{ConfigError, CriticalGaps, MergeStrategy, PlannerConfig};
-use crate::inputs::{EgoState, Input, PlannerInputs, Unusable, fresh};
+use crate::inputs::{EgoState, Input, InputFault, PlannerInputs, Unusable, fresh};
 use crate::output::{
     DecisionRecord, EventKind, FailSafe, FsmState, MergeDecision, MergeState, PlannerEvent,
     PlannerOutput,
@@ -28,7 +28,7 @@ use crate::output::{
 use crate::timing::{Cycle, SettleTracker};
 
 use super::feasibility::infeasibility;
-use super::strategy::{gap_rule, risk_rule};
+use super::strategy::{check_risk, gap_rule, risk_rule};
 
 /// The merge FSM with its memory.
 #[derive(Debug, Clone)]
@@ -94,7 +94,14 @@ impl MergeFsm {
         let around = || fresh(Input::Surroundings, inputs.around.as_ref(), now, age);
         around()?;
         let mut d = match m.strategy {
-            MergeStrategy::Risk => risk_rule(fresh(Input::Risk, inputs.risk.as_ref(), now, age)?),
+            MergeStrategy::Risk => {
+                let r = fresh(Input::Risk, inputs.risk.as_ref(), now, age)?;
+                check_risk(r, around()?, m.risk_threshold).map_err(|e| Unusable {
+                    input: Input::Risk,
+                    fault: InputFault::Invalid(e),
+                })?;
+                risk_rule(r, m.risk_threshold)
+            }
             s @ (MergeStrategy::Gap50 | MergeStrategy::Gap85) => {
                 let pair = if s == MergeStrategy::Gap50 {
                     &m.critical_gaps.gap50

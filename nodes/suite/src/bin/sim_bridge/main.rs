@@ -53,6 +53,7 @@ use riskmerge_ros::{
 use riskmerge_run::monitor::{RunMonitor, summary_json};
 use riskmerge_run::source::GroundTruth;
 use riskmerge_sim_bridge::{EgoCommand, StepOutcome, open_backend};
+use riskmerge_suite::command_watch::{CommandWatch, Received};
 
 /// Inputs from the other nodes.
 struct Inputs {
@@ -93,6 +94,7 @@ struct Counters {
     missed: u64,
     rejected_commands: u64,
     malformed: u64,
+    held_steps: u64,
 }
 
 fn run(
@@ -188,6 +190,11 @@ fn run(
         steer: 0.0,
     };
     let mut pending_events: Vec<ManeuverEvent> = Vec::new();
+    let mut watch_cmd = CommandWatch::new(
+        run.command_timeout_s,
+        suite.max_future_s,
+        run.hold_decel_mps2,
+    );
     let ended = loop {
         if shutdown.is_requested() {
             monitor.set_outcome("interrupted");
@@ -222,20 +229,35 @@ fn run(
                 monitor.events(step, now, &evs);
             }
             ClockMode::Realtime => {
-                // The newest command and state, whatever their stamps (zero-order hold).
+                // The newest command (zero-order hold) while it is recent by the simulation
+                // clock; stale, the hold command; far-future or non-finite, rejected.
                 if let Some((c, _)) = inputs.command.take_latest() {
-                    let cand = command_of(&c);
-                    if cand.accel.is_finite() && cand.steer.is_finite() {
-                        command = cand;
-                    } else {
+                    let stamp = riskmerge_msgs::time::to_sec(&c.header.stamp);
+                    let why = match watch_cmd.received(now, stamp, command_of(&c)) {
+                        Received::Taken => None,
+                        Received::NonFinite => Some("non-finite /control/command rejected".to_owned()),
+                        Received::Future(s) => Some(format!(
+                            "/control/command stamped {s:.3} s beyond the clock + suite.max_future_s rejected"
+                        )),
+                    };
+                    if let Some(why) = why {
                         counters.rejected_commands += 1;
-                        throttle.warn(
-                            "sim_bridge",
-                            "command",
-                            Instant::now(),
-                            "non-finite /control/command rejected",
-                        );
+                        throttle.warn("sim_bridge", "command", Instant::now(), &why);
                     }
+                }
+                let (c, held) = watch_cmd.command(now);
+                command = c;
+                if held {
+                    counters.held_steps += 1;
+                    throttle.warn(
+                        "sim_bridge",
+                        "hold",
+                        Instant::now(),
+                        &format!(
+                            "no /control/command within run.command_timeout_s ({} s): holding (straight wheels, braking)",
+                            run.command_timeout_s
+                        ),
+                    );
                 }
                 if let Some((s, _)) = inputs.state.take_latest() {
                     last_state = s.state;
@@ -268,6 +290,7 @@ fn run(
                 .with("resends", counters.resends)
                 .with("missed_steps", counters.missed)
                 .with("rejected_commands", counters.rejected_commands)
+                .with("held_steps", counters.held_steps)
                 .with("malformed_inputs", counters.malformed),
         );
         diagnostics.publish_if_due(ros_now)?;
@@ -327,6 +350,7 @@ fn run(
     summary["missed_steps"] = serde_json::json!(counters.missed);
     summary["resends"] = serde_json::json!(counters.resends);
     summary["rejected_commands"] = serde_json::json!(counters.rejected_commands);
+    summary["held_steps"] = serde_json::json!(counters.held_steps);
     summary["completed_run"] = serde_json::json!(ended);
     summary["backend"] = serde_json::json!(sim.kind().name());
     summary["silent_nodes"] = serde_json::json!(watch.ever_silent());
