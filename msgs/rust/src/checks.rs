@@ -230,7 +230,7 @@ mod tests {
             (
                 Box::new(|s| s.lead.gap_m = 1e9),
                 "lead.gap_m",
-                "lead.gap_m = 1000000000 is outside [-5, 10000]",
+                "lead.gap_m = 1000000000 is outside [-30, 10000]",
             ),
             (
                 Box::new(|s| s.lead.gap_m = -31.0),

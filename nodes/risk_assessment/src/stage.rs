@@ -312,6 +312,6 @@ mod tests {
             matches!(&e, RiskError::Implausible(i) if i.field() == "lead.gap_m"),
             "{e}"
         );
-        assert_eq!(e.to_string(), "lead.gap_m = NaN is outside [-5, 10000]");
+        assert_eq!(e.to_string(), "lead.gap_m = NaN is outside [-30, 10000]");
     }
 }
