@@ -2,7 +2,7 @@
 
 Every message path of the layout (Plot / StateTransitions `paths[].value`, RawMessages
 `topicPath`) is resolved here without any riskmerge code: the topic's type comes from the
-doc comment of its constant in nodes/suite/src/topics.rs (`/// ... (\\`pkg/Type\\`)`), and
+doc comment of its constant in crates/node/src/topics.rs (`/// ... (\\`pkg/Type\\`)`), and
 the fields from the .msg files in msgs/ (nested types, arrays with `[:]`/`[i]` and
 `{field==value}` filters included). Plotted paths must end on a number or a bool. The
 layout's mosaic tree must name exactly the panels it configures.
@@ -18,7 +18,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 LAYOUT = REPO / 'config' / 'foxglove' / 'riskmerge_layout.json'
-TOPICS_RS = REPO / 'nodes' / 'suite' / 'src' / 'topics.rs'
+TOPICS_RS = REPO / 'crates' / 'node' / 'src' / 'topics.rs'
 MSGS = REPO / 'msgs'
 
 NUMERIC = {'bool', 'byte', 'char', 'int8', 'uint8', 'int16', 'uint16', 'int32', 'uint32',

@@ -61,12 +61,13 @@ def node_pids(log_dir: Path) -> dict[int, str]:
 def test_kill_9_of_the_launcher_leaves_no_node(tmp_path: Path) -> None:
     log_dir = tmp_path / 'logs'
     marker = tmp_path / 'pwned'
-    # A bag name that would run a command if the shell evaluated it.
-    name = f'a b$(touch {marker})'
+    # A bag name that would run a command if the shell evaluated it (relative to the
+    # launcher's working directory: a bag name holds no '/', the recorder refuses one).
+    name = 'a b$(touch pwned)'
     launcher = subprocess.Popen(
         [LAUNCH, '--no-build', '--log-dir', log_dir, '--bag-dir', tmp_path, '--bag-name', name,
-         '--timeout', '300', '--duration', '120'],
-        env=env_for(tmp_path), stdout=subprocess.DEVNULL,
+         '--clock', 'realtime', '--timeout', '300', '--duration', '120'],
+        cwd=tmp_path, env=env_for(tmp_path), stdout=subprocess.DEVNULL,
         stderr=(tmp_path / 'launcher.log').open('w'), start_new_session=True)
     pids: dict[int, str] = {}
     try:
@@ -106,7 +107,8 @@ def test_respawn_backs_off_and_stops_at_its_limit(tmp_path: Path) -> None:
     start = time.monotonic()
     r = subprocess.run(
         [LAUNCH, '--no-build', '--no-record', '--log-dir', log_dir,
-         '--node-args', 'planner', f'--params-file /nonexistent/$(touch {marker}).yaml',
+         # One word (no blank: --node-args splits on blanks) the shell would evaluate.
+         '--node-args', 'planner', f'--params-file /nonexistent/$(touch${{IFS}}{marker}).yaml',
          '--respawn', '--respawn-delay', '0.5', '--respawn-limit', '2', '--timeout', '300'],
         env=env_for(tmp_path), capture_output=True, text=True, timeout=360)
     took = time.monotonic() - start
@@ -119,4 +121,4 @@ def test_respawn_backs_off_and_stops_at_its_limit(tmp_path: Path) -> None:
     assert took >= 1.5
     assert not marker.exists(), 'an argument was evaluated by the shell'
     # The planner's log names the file verbatim.
-    assert f'$(touch {marker}).yaml' in (log_dir / 'planner.log').read_text()
+    assert f'$(touch${{IFS}}{marker}).yaml' in (log_dir / 'planner.log').read_text()

@@ -17,6 +17,7 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import time
 import uuid
 
 import pytest
@@ -95,10 +96,19 @@ def demo() -> str:
     return str(nodes.BIN_DIR / "riskmerge_ros_demo")
 
 
-def inject_from_second_host(netns: str, listener_prefix: list[str], domain: str) -> int:
+def wildcard_udp_ports(pid: int) -> list[str]:
+    """The UDP sockets of process `pid` bound to the wildcard address (`ss -ulpn`)."""
+    r = sh("ss", "-H", "-ulpn")
+    return [line.split()[3] for line in r.stdout.splitlines()
+            if f"pid={pid}," in line and line.split()[3].startswith(("0.0.0.0:", "*:"))]
+
+
+def inject_from_second_host(netns: str, listener_prefix: list[str],
+                            domain: str) -> tuple[int, list[str]]:
     """A listener on /control/command on this side with LOCALHOST discovery; a talker on the
     second host (the namespace) that knows this host as a static peer publishes
-    /control/command for 15 s. Returns how many samples the listener received."""
+    /control/command for 15 s. Returns how many samples the listener received, and the
+    listener's UDP sockets bound to the wildcard address (seen 3 s after its start)."""
     remap = ["--ros-args", "-r", "/risk/merge:=/control/command"]
     e = dict(os.environ, ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
              RUST_LOG="warn")
@@ -113,22 +123,28 @@ def inject_from_second_host(netns: str, listener_prefix: list[str], domain: str)
                               env=te, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                               text=True)
     try:
+        time.sleep(3.0)
+        wildcard = wildcard_udp_ports(listener.pid)
         out, _err = listener.communicate(timeout=60)
     finally:
         for p in (listener, talker):
             if p.poll() is None:
                 p.kill()
                 p.wait()
-    return sum(1 for line in out.splitlines() if line.startswith("{"))
+    return sum(1 for line in out.splitlines() if line.startswith("{")), wildcard
 
 
-def test_localhost_range_does_not_stop_a_second_host(netns: str):
-    """The exposure as it is (RustDDS 0.15): the sockets are bound to 0.0.0.0 and a peer on
-    the veth side injects /control/command. If this starts failing, RustDDS binds to
-    loopback now: update the README's "Network exposure" and participant.rs."""
+def test_localhost_range_binds_the_wildcard_but_a_standard_peer_injects_nothing(netns: str):
+    """The exposure as measured (RustDDS 0.15): the listener's DDS sockets are bound to
+    0.0.0.0 (reachable from the veth side), yet a standard DDS talker on the second host
+    that names this host as a static peer gets none of its /control/command samples
+    delivered in 15 s: a LOCALHOST participant discovers and advertises loopback only. What
+    remains is a hand-crafted RTPS packet to the open ports: README "Network exposure"."""
     domain = str(60 + os.getpid() % 40)
-    got = inject_from_second_host(netns, [], domain)
-    assert got >= 1, "no sample from the second host arrived (is the exposure fixed?)"
+    got, wildcard = inject_from_second_host(netns, [], domain)
+    assert wildcard, "no UDP socket bound to 0.0.0.0 (does RustDDS bind loopback now? " \
+        "update the README's \"Network exposure\" and participant.rs)"
+    assert got == 0, f"{got} sample(s) from the second host reached a LOCALHOST listener"
 
 
 def test_a_loopback_only_namespace_is_unreachable(netns: str):
@@ -138,5 +154,5 @@ def test_a_loopback_only_namespace_is_unreachable(netns: str):
         skip_or_fail("needs unshare (util-linux)")
     domain = str(60 + os.getpid() % 40)
     prefix = ["unshare", "-n", "sh", "-c", "ip link set lo up && exec \"$0\" \"$@\""]
-    got = inject_from_second_host(netns, prefix, domain)
+    got, _ = inject_from_second_host(netns, prefix, domain)
     assert got == 0, f"{got} sample(s) from the second host reached the isolated listener"

@@ -10,10 +10,12 @@
 //!
 //! Exposure: neither knob binds a socket. RustDDS 0.15 binds all four listeners (SPDP and
 //! user traffic, unicast and multicast) to `0.0.0.0` with no option to do otherwise, so
-//! `LOCALHOST` limits what is discovered and advertised, not who can send to the ports: a
-//! peer on another host that unicasts SPDP to this host is discovered and its samples are
-//! received (`tests/python/test_multihost.py`). The working isolation is a network namespace
-//! with only `lo` (README, "Network exposure").
+//! `LOCALHOST` limits what is discovered and advertised, not who can send to the ports.
+//! Measured (`tests/python/test_multihost.py`): a standard peer on another host (static peer
+//! = discovery by multicast on its link) is not discovered by a `LOCALHOST` participant and
+//! gets none of its samples delivered, but the sockets are bound to `0.0.0.0`, open to a
+//! hand-crafted RTPS packet. The working isolation is a network namespace with only `lo`
+//! (README, "Network exposure").
 
 use std::net::{IpAddr, Ipv4Addr, SocketAddr, ToSocketAddrs, UdpSocket};
 
