@@ -81,3 +81,9 @@ controller:
       # Deceleration of the safe state and of the hold command (m/s², positive; comfortable
       # braking).
       safe_decel_mps2: 1.7
+    # Bounds on the planner's acceleration override (`crate::stage`).
+    planner_limits:
+      # Lowest acceleration override applied (m/s², negative: braking).
+      accel_min_mps2: -4.6
+      # Highest acceleration override applied (m/s²).
+      accel_max_mps2: 4.0

@@ -51,6 +51,11 @@ planner:
           lead_m: 35.0
           # Critical lag gap (m). Allowed: finite.
           lag_m: 35.0
+      # The `risk` strategy's threshold: merge when both posteriors are below it (METHOD §4,
+      # 0.5). The planner's own setting: a `/risk/merge` whose `threshold` differs (another risk
+      # configuration, or a hostile publisher) is reported and treated as unsafe. Set it equal
+      # to risk_assessment's `merge.threshold`. Allowed: [0, 1].
+      risk_threshold: 0.5
       # Kinematic feasibility gate on every strategy's "safe" (`crate::merge::feasibility`).
       feasibility:
         # Whether the gate applies (false = METHOD.md §7's strategies alone).

@@ -298,6 +298,13 @@ sim_bridge:
     # A node heard on `/diagnostics` and then silent this long (s, wall clock) is reported dead
     # (check `nodes`, ERROR); nodes publish at least once a second. Allowed: (0, inf).
     node_silence_s: 3.0
+    # Real time: the newest `/control/command` is applied while stamped at most this long before
+    # sim_bridge's clock (s, sim time); older, the AV holds (straight wheels, braking at
+    # `hold_decel_mps2`): the drive-by-wire watchdog. Allowed: (0, inf).
+    command_timeout_s: 1.0
+    # Real time: the hold command's deceleration (m/s², positive; firm, so that an AV left
+    # without commands stops within its lane). Allowed: [0.1, 10].
+    hold_decel_mps2: 4.0
     # The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
     # risk configuration's), the end rule and the speed windows.
     monitor:

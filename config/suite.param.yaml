@@ -15,3 +15,8 @@
       # Real-time step rate (Hz): sim_bridge's step rate, the controller's hold period. Allowed:
       # [1, 1000].
       rate_hz: 50.0
+      # How far ahead of the node's clock an input's stamp may be (s): a stamp beyond `now +
+      # max_future_s` is rejected at the boundary (counted, never processed, never advancing the
+      # node's progress), whatever the message type. Several steps of `rate_hz`, so a node whose
+      # `/clock` lags a step behind its inputs still accepts them. Allowed: [0.01, 60].
+      max_future_s: 0.5

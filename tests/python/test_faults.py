@@ -30,6 +30,7 @@ fault falls into State 2. Needs `cargo build --workspace --bins` (the `riskmerge
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import signal
@@ -80,9 +81,15 @@ class Seen:
     """What the test's own DDS participant received, with each sample's source time (ns)."""
 
     samples: dict[str, list[tuple[int, Any]]] = field(default_factory=dict)
+    # The same samples with this participant's own receipt time (ns, time.time_ns(), taken
+    # every 5 ms): the oracle of lateness, independent of any stamp.
+    receipts: dict[str, list[tuple[int, Any]]] = field(default_factory=dict)
 
     def of(self, topic: str) -> list[tuple[int, Any]]:
         return self.samples.get(topic, [])
+
+    def received(self, topic: str) -> list[tuple[int, Any]]:
+        return self.receipts.get(topic, [])
 
 
 class Listener:
@@ -137,6 +144,7 @@ class Listener:
                 name = topic[3:]
                 self.seen.samples.setdefault(name, []).append(
                     (s.sample_info.source_timestamp, s))
+                self.seen.receipts.setdefault(name, []).append((time.time_ns(), s))
                 for h in self.hooks:
                     h(name, s)
 
@@ -247,7 +255,8 @@ def assert_raised_and_cleared(r: Run, name: str, words: str, after_ns: int) -> t
     st = statuses(r, name)
     assert st, f"no status {name!r} seen"
     raised = [t for t, s in st if t >= after_ns and s.level == ERROR and words in s.message]
-    assert raised, (name, words, [(t - after_ns, s.level, s.message) for t, s in st][-20:])
+    assert raised, (name, words, [(t - after_ns, s.level, s.message) for t, s in st
+                                  if t >= after_ns][:20])
     cleared = [t for t, s in st if t > raised[0] and s.level == OK]
     assert cleared, (name, "never cleared", [(s.level, s.message) for t, s in st][-5:])
     return raised[0], cleared[0]
@@ -409,3 +418,214 @@ def test_perception_killed_in_state_2_and_respawned(tmp_path: Path) -> None:
         assert c.drive.steering_angle == 0.0 and abs(c.drive.acceleration + SAFE_DECEL) < 1e-6, c.drive
     assert_no_merge_on_stale_data(r)
     assert_bag_valid(r.bags[0])
+
+
+# ---------------------------------------------------------------------------------------------
+# Late, far-future and hostile inputs (issue 17): the oracle judges lateness by this
+# participant's own receipt times, never by the stamps the nodes judge by.
+# ---------------------------------------------------------------------------------------------
+
+# Transport, scheduling and the VM's stalls (20-100 ms) on top of the freshness bound.
+SLACK_S = 0.15
+
+
+def sec(t: Any) -> float:
+    return t.sec + t.nanosec * 1e-9
+
+
+def clock_receipts(r: Run) -> list[tuple[float, int]]:
+    """(sim time, receipt time ns) of every /clock this participant received, in order."""
+    return sorted((sec(c.clock), t) for t, c in r.seen.received("clock"))
+
+
+def when_current(clocks: list[tuple[float, int]], k: float) -> int | None:
+    """The receipt time of the first /clock at or after sim time `k`: when `k` was now."""
+    for t, w in clocks:
+        if t >= k - 1e-9:
+            return w
+    return None
+
+
+def assert_no_maneuver_on_late_data(r: Run) -> int:
+    """Every maneuver start was received at most FRESH_S + SLACK_S after the sim time of the
+    data it answers (its stamp) was current, as this participant saw /clock. Returns the
+    number of starts."""
+    clocks = clock_receipts(r)
+    starts = [(t, e) for t, e in r.seen.received("planner/events")
+              if e.event == EV["EVENT_MANEUVER_START"]]
+    for t, e in starts:
+        k = sec(e.header.stamp)
+        w = when_current(clocks, k)
+        assert w is not None, f"no /clock at or after {k:.2f} s received"
+        late = (t - w) / 1e9
+        assert late <= FRESH_S + SLACK_S, \
+            f"maneuver start on data of {k:.2f} s received {late:.3f} s after that time was now"
+    return len(starts)
+
+
+def values(st: Any) -> dict[str, str]:
+    return {kv.key: kv.value for kv in st.values}
+
+
+def test_surroundings_delayed_500_ms(tmp_path: Path) -> None:
+    """Perception's output held 0.5 s for 7 s that cover the merge decision: the planner
+    judges the surroundings' age by its own clock, so it starts nothing on them."""
+    start, end = WARM_UP_S + 2.0, WARM_UP_S + 9.0
+    r = run_suite(tmp_path, "--perception", "sensors",
+                  "--node-args", "perception",
+                  "-r /perception/surroundings:=/faults/perception/surroundings",
+                  *freeze_or_delay("/perception/surroundings", "riskmerge_msgs/msg/Surroundings",
+                                   "delay", start, end, delay_s=0.5))
+    assert_safe_end(r)
+    clocks = clock_receipts(r)
+    # The fault was real: in the window, surroundings arrived >= 0.45 s after their time.
+    late = [(t - w) / 1e9 for t, s in r.seen.received("perception/surroundings")
+            if start + 0.6 <= sec(s.header.stamp) <= end - 0.1
+            and (w := when_current(clocks, sec(s.header.stamp))) is not None]
+    assert late and min(late) >= 0.45, late[:5]
+    t0 = when_current(clocks, start)
+    assert t0 is not None
+    # "ego: stale (0.500 s old > 0.300 s)" in a cycle, "surroundings: none for 0.5 s (> 0.300
+    # s)" between cycles: both judged at the planner's clock.
+    raised, cleared = assert_raised_and_cleared(r, "planner: inputs", f"> {FRESH_S:.3f} s)", t0)
+    assert sim_time_of(r, cleared) >= end, "cleared while the surroundings were still late"
+    # Recovery is the OK above; whether the AV then finds its gap before the run's end is
+    # the traffic's (congested, real time: not always within 30 s).
+    assert_no_maneuver_on_late_data(r)
+    assert_bag_valid(r.bags[0])
+
+
+class Hostile:
+    """A foreign DDS writer of `topic` in the suite's domain, for the hostile-publisher
+    tests; `send(sample)` writes one sample."""
+
+    def __init__(self, topic: str, type_name: str) -> None:
+        from cyclonedds.core import Policy, Qos
+        from cyclonedds.domain import DomainParticipant
+        from cyclonedds.pub import DataWriter
+        from cyclonedds.topic import Topic
+        from cyclonedds.util import duration
+
+        qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)),
+                  Policy.Durability.Volatile, Policy.History.KeepLast(10), dds.XCDR1)
+        self.dp = DomainParticipant(suite.DOMAIN_ID)
+        self.writer = DataWriter(self.dp, Topic(self.dp, topic, dds.TYPES[type_name]), qos=qos)
+        self.sent = 0
+
+    def send(self, sample: Any) -> None:
+        self.writer.write(sample)
+        self.sent += 1
+
+
+def newest_clock(r_seen: list[tuple[int, Any]]) -> Any:
+    return max((c.clock for _, c in r_seen), key=sec)
+
+
+def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
+    """From State 2 on, a foreign publisher sends /risk/merge saying threshold 1.0 (so
+    posteriors of 0.9 read as "safe") at 50 Hz for 3 s, stamped one step ahead of the clock
+    so that the planner pairs it. The planner decides at its own threshold: it refuses that
+    risk (ERROR), and merges only on the risk node's own posteriors saying safe."""
+    hostile = Hostile("rt/risk/merge", "riskmerge_msgs/MergeRisk")
+    mr, side_t = dds.TYPES["riskmerge_msgs/MergeRisk"], dds.TYPES["riskmerge_msgs/SideRisk"]
+    Time, Header = dds.TYPES["builtin_interfaces/Time"], dds.TYPES["std_msgs/Header"]
+
+    def side(k: int) -> Any:
+        return side_t(side=k, vehicle_seen=True, track_id=0, gap_m=5.0, av_speed_mps=20.0,
+                      av_accel_mps2=0.0, other_speed_mps=20.0, other_accel_mps2=0.0,
+                      remaining_distance_m=50.0, speed_dif_mps=0.0, prior=0.9, lik_risky=0.9,
+                      lik_safe=0.1, posterior=0.9, posterior_rule=0, ttc_s=1.0,
+                      ttc_finite=True, ttc_threshold_s=3.0, conflict=True)
+
+    clocks: list[tuple[int, Any]] = []
+
+    def feed(ctx: dict[str, Any]) -> None:
+        t_end = time.monotonic() + 3.0
+        while time.monotonic() < t_end:
+            if clocks:
+                now = sec(clocks[-1][1].clock) + 0.02
+                stamp = Time(sec=int(now), nanosec=int(round((now % 1) * 1e9)) % 1_000_000_000)
+                hostile.send(mr(header=Header(stamp=stamp, frame_id="base_link"),
+                                lead=side(0), lag=side(1), threshold=1.0, safe_to_merge=True,
+                                risk_status=False, cycle=0))
+            time.sleep(0.02)
+        ctx["marks"]["hostile_end"] = time.time_ns()
+
+    def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
+        if topic == "clock":
+            clocks.append((0, s))
+        if "hostile_start" not in ctx["marks"] and in_state_2(topic, s):
+            ctx["marks"]["hostile_start"] = time.time_ns()
+            threading.Thread(target=feed, args=(ctx,), daemon=True).start()
+
+    r = run_suite(tmp_path, hooks=[hook])
+    assert hostile.sent > 50, hostile.sent
+    assert_safe_end(r)
+    begin = r.marks["hostile_start"]
+    raised, cleared = assert_raised_and_cleared(r, "planner: inputs",
+                                                "differs from the planner's", begin)
+    # Every maneuver start: the risk node's own newest posterior before it said safe.
+    genuine = [(t, m) for t, m in r.seen.received("risk/merge") if m.threshold != 1.0]
+    starts = [(t, e) for t, e in r.seen.received("planner/events")
+              if e.event == EV["EVENT_MANEUVER_START"]]
+    for t, e in starts:
+        k = sec(e.header.stamp)
+        before = [m for tm, m in genuine if tm <= t and sec(m.header.stamp) <= k + 1e-9]
+        assert before, f"maneuver start at {k:.2f} s with no genuine posterior before it"
+        newest = max(before, key=lambda m: sec(m.header.stamp))
+        assert newest.safe_to_merge, (k, newest.lead.posterior, newest.lag.posterior)
+    assert_no_maneuver_on_late_data(r)
+
+
+def test_one_far_future_stamp_on_surroundings(tmp_path: Path) -> None:
+    """One /perception/surroundings stamped 1000 s ahead, from a foreign publisher, 2 s into
+    the run: every reader rejects it at the boundary (counted as `future`), none latches on
+    it, and the run goes on to its merge."""
+    hostile = Hostile("rt/perception/surroundings", "riskmerge_msgs/Surroundings")
+    Time, Header = dds.TYPES["builtin_interfaces/Time"], dds.TYPES["std_msgs/Header"]
+
+    def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
+        if topic != "perception/surroundings" or "future" in ctx["marks"]:
+            return
+        if sec(s.header.stamp) < WARM_UP_S + 2.0:
+            return
+        ctx["marks"]["future"] = time.time_ns()
+        far = Header(stamp=Time(sec=s.header.stamp.sec + 1000, nanosec=s.header.stamp.nanosec),
+                     frame_id=s.header.frame_id)
+        hostile.send(dataclasses.replace(s, header=far))
+
+    r = run_suite(tmp_path, hooks=[hook])
+    assert "future" in r.marks
+    assert_safe_end(r)
+    assert_no_maneuver_on_late_data(r)
+    for node in ("risk_assessment", "planner", "controller"):
+        counted = [int(values(st).get("future", "0")) for _, st in statuses(r, f"{node}: inputs")]
+        assert counted and max(counted) >= 1, (node, counted[-3:])
+    # Nothing stamped in the far future came out of any node.
+    for topic in ("risk/merge", "planner/state", "control/command"):
+        far = [m for _, m in r.seen.of(topic) if m.header.stamp.sec > WARM_UP_S + 600]
+        assert not far, (topic, far[:1])
+
+
+def test_one_far_future_clock(tmp_path: Path) -> None:
+    """One /clock 1000 s ahead from a foreign publisher, 2 s into a sensors-mode run: no
+    node's clock follows the spike (it is held back until a second sample would confirm
+    it), perception runs no cycle on it, and the run goes on to its merge."""
+    hostile = Hostile("rt/clock", "rosgraph_msgs/Clock")
+    clock_t, Time = dds.TYPES["rosgraph_msgs/Clock"], dds.TYPES["builtin_interfaces/Time"]
+
+    def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
+        if topic != "clock" or "future" in ctx["marks"] or sec(s.clock) < WARM_UP_S + 2.0:
+            return
+        ctx["marks"]["future"] = time.time_ns()
+        hostile.send(clock_t(clock=Time(sec=s.clock.sec + 1000, nanosec=s.clock.nanosec)))
+
+    r = run_suite(tmp_path, "--perception", "sensors", hooks=[hook])
+    assert "future" in r.marks
+    assert_safe_end(r)
+    assert_no_maneuver_on_late_data(r)
+    counted = [int(values(st).get("future", "0")) for _, st in statuses(r, "perception: inputs")]
+    assert counted and max(counted) >= 1, counted[-3:]
+    for topic in ("perception/surroundings", "risk/merge", "planner/state", "control/command"):
+        far = [m for _, m in r.seen.of(topic) if m.header.stamp.sec > WARM_UP_S + 600]
+        assert not far, (topic, far[:1])

@@ -85,7 +85,9 @@ def test_risk_node_in_its_own_namespace_over_veth(netns: str):
     assert ref["events"] >= 1, ref
     for key in ["run", "outcome", "steps", "final_state", "events"]:
         assert dds_run[key] == ref[key], (key, dds_run[key], ref[key])
-    assert dds_run["missed_steps"] == 0
+    # (missed_steps counts real-time deadlines only: always 0 in lockstep, not asserted.)
+    # No command refused and no node silent on /diagnostics during the run.
+    assert dds_run["rejected_commands"] == 0 and dds_run["silent_nodes"] == [], dds_run
     logs = nodes.log_dir_of(p.stdout)
     planner_log = (logs / "planner.log").read_text()
     assert f"UdpV4({NS_IP}:" in planner_log, "the planner never discovered the risk node's " \

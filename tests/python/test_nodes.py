@@ -104,7 +104,9 @@ def test_lockstep_suite_equals_in_process_runner(condition: str, strategy: str, 
                 "margin_samples", "lag_samples"]:
         assert dds_run[key] == ref[key], (key, dds_run[key], ref[key])
     assert dds_run["clock_mode"] == "lockstep"
-    assert dds_run["missed_steps"] == 0
+    # (missed_steps counts real-time deadlines only: always 0 in lockstep, not asserted.)
+    # No command refused and no node silent on /diagnostics during the run.
+    assert dds_run["rejected_commands"] == 0 and dds_run["silent_nodes"] == [], dds_run
     # Every node process is gone once the script returned.
     logs = log_dir_of(p.stdout)
     pids = [(int(ln.split()[0]), ln.split()[1]) for ln in (logs / "pids").read_text().splitlines()]

@@ -128,7 +128,11 @@ fn the_runner_rejects_what_the_dds_boundary_rejects() {
                 PlannerNodeParams::default().stage_config(),
             )
             .expect("planner"),
-            ControllerStage::new(&ControllerConfig::default(), &riskmerge_map::MapConfig::merge()).expect("controller"),
+            ControllerStage::new(
+                &ControllerConfig::default(),
+                &riskmerge_map::MapConfig::merge(),
+            )
+            .expect("controller"),
         )
     };
     let mut runner = stack();

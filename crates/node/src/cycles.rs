@@ -388,8 +388,15 @@ mod tests {
     fn stamps_beyond_the_future_bound_are_rejected_and_an_unset_clock_judges_none() {
         let s = 1_000_000_000; // the node's clock: 1 s
         let bound = 500_000_000;
-        assert_eq!(too_far_ahead(s + bound, Some(s), bound), None, "exactly the bound");
-        assert_eq!(too_far_ahead(s + bound + 1, Some(s), bound), Some(bound + 1));
+        assert_eq!(
+            too_far_ahead(s + bound, Some(s), bound),
+            None,
+            "exactly the bound"
+        );
+        assert_eq!(
+            too_far_ahead(s + bound + 1, Some(s), bound),
+            Some(bound + 1)
+        );
         assert_eq!(too_far_ahead(0, Some(s), bound), None, "old is not future");
         assert_eq!(too_far_ahead(i64::MAX, Some(-5), bound), Some(i64::MAX));
         assert_eq!(too_far_ahead(i64::MAX, None, bound), None);

@@ -328,10 +328,22 @@ mod tests {
         assert!(g.admit(None, s(20.0)), "the first sample is the time");
         assert!(g.admit(Some(s(20.0)), s(20.5)), "within the bound");
         assert!(!g.admit(Some(s(20.5)), s(1e6)), "a spike is held back");
-        assert!(g.admit(Some(s(20.5)), s(20.52)), "back to normal: the spike is gone");
-        assert!(!g.admit(Some(s(20.52)), s(25.0)), "a jump is held back once");
-        assert!(g.admit(Some(s(20.52)), s(25.02)), "and taken when the next sample confirms it");
-        assert!(g.admit(Some(s(25.02)), s(3.0)), "backward jumps are taken (and counted)");
+        assert!(
+            g.admit(Some(s(20.5)), s(20.52)),
+            "back to normal: the spike is gone"
+        );
+        assert!(
+            !g.admit(Some(s(20.52)), s(25.0)),
+            "a jump is held back once"
+        );
+        assert!(
+            g.admit(Some(s(20.52)), s(25.02)),
+            "and taken when the next sample confirms it"
+        );
+        assert!(
+            g.admit(Some(s(25.02)), s(3.0)),
+            "backward jumps are taken (and counted)"
+        );
         assert_eq!(g.held_back(), 2);
         let mut off = JumpGuard::new(None);
         assert!(off.admit(Some(s(1.0)), s(1e6)));

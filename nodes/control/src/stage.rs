@@ -29,7 +29,8 @@
 //! **Fail-safe** ([`FailSafeConfig`], parameters `fail_safe.*`), in this order:
 //! 1. no planner state, or one older than `planner_timeout_s` at the caller's `now` (the
 //!    node's clock, never the input's own stamp): the *safe state* (keep the current lane,
-//!    decelerate at `safe_decel_mps2`), [`ControlStep::planner_silent`];
+//!    decelerate at `safe_decel_mps2`, or harder where IDM in the current lane asks for it:
+//!    a front vehicle, the lane's end), [`ControlStep::planner_silent`];
 //! 2. a `Surroundings` failing [`riskmerge_msgs::checks::check_surroundings`]: the *hold*
 //!    command (straight wheels, −`safe_decel_mps2`), [`Fallback::Implausible`];
 //! 3. a non-finite command: replaced by the command of the safe state
@@ -219,9 +220,10 @@ impl ControllerStage {
                 lowest: lo,
                 highest: hi,
             });
+        let using_safe = planner_silent || planner_fault.is_some();
         let safe;
         let state = match p {
-            Some(p) if !planner_silent && planner_fault.is_none() => p,
+            Some(p) if !using_safe => p,
             _ => {
                 safe = self.safe_state(s);
                 &safe
@@ -248,7 +250,7 @@ impl ControllerStage {
                 max: lim.accel_max_mps2,
             });
         }
-        let c = self.command(s, state);
+        let c = self.command(s, state, using_safe);
         if finite(&c) {
             return ControlStep {
                 command: c,
@@ -257,7 +259,7 @@ impl ControllerStage {
                 planner_fault,
             };
         }
-        let c = self.command(s, &self.safe_state(s));
+        let c = self.command(s, &self.safe_state(s), true);
         let (command, fallback) = if finite(&c) {
             (c, Fallback::NonFiniteCommand)
         } else {
@@ -314,12 +316,16 @@ impl ControllerStage {
         a.clamp(-lim.max_decel, lim.a_max)
     }
 
-    /// The normal command for `s` following planner state `p`.
-    fn command(&mut self, s: &Surroundings, p: &PlannerState) -> AckermannDriveStamped {
+    /// The command for `s` following planner state `p`; with `safe` (`p` is the safe
+    /// state) the braking is at least IDM's in the current lane, so the AV still stops
+    /// behind its front vehicle and before its lane's end.
+    fn command(&mut self, s: &Surroundings, p: &PlannerState, safe: bool) -> AckermannDriveStamped {
         let accel = if p.has_accel_override && p.accel_override_mps2.is_finite() {
             let lim = self.limits;
-            p.accel_override_mps2
-                .clamp(lim.accel_min_mps2, lim.accel_max_mps2)
+            let a = p
+                .accel_override_mps2
+                .clamp(lim.accel_min_mps2, lim.accel_max_mps2);
+            if safe { a.min(self.idm_accel(s, p)) } else { a }
         } else {
             self.idm_accel(s, p)
         };

@@ -1,6 +1,6 @@
 use super::*;
-use riskmerge_map::MapConfig;
 use riskmerge_dynamics::bicycle::{BicycleParams, BicycleState};
+use riskmerge_map::MapConfig;
 
 const W: f64 = 3.7;
 
@@ -135,7 +135,13 @@ fn an_implausible_surroundings_gives_hold() {
 #[test]
 fn an_override_beyond_method_8s_bounds_is_clamped() {
     // METHOD §8: −4.6 ≤ a_AV ≤ 4 m/s², whoever asks for more.
-    for (asked, applied) in [(1e300, 4.0), (9.0, 4.0), (-30.0, -4.6), (-4.6, -4.6), (3.9, 3.9)] {
+    for (asked, applied) in [
+        (1e300, 4.0),
+        (9.0, 4.0),
+        (-30.0, -4.6),
+        (-4.6, -4.6),
+        (3.9, 3.9),
+    ] {
         let mut c = stage();
         let mut p = planner(0, 1);
         p.has_accel_override = true;
@@ -149,7 +155,10 @@ fn an_override_beyond_method_8s_bounds_is_clamped() {
         );
         let clamped = applied != asked;
         assert_eq!(
-            matches!(out.planner_fault, Some(PlannerFault::OverrideClamped { .. })),
+            matches!(
+                out.planner_fault,
+                Some(PlannerFault::OverrideClamped { .. })
+            ),
             clamped,
             "{asked}: {:?}",
             out.planner_fault
@@ -187,12 +196,19 @@ fn a_target_lane_off_the_map_is_not_followed() {
 #[test]
 fn perception_silence_gives_hold_stamped_now() {
     let mut c = stage();
-    assert_eq!(c.silence(&at(100), None), None, "nothing heard yet: not silent");
+    assert_eq!(
+        c.silence(&at(100), None),
+        None,
+        "nothing heard yet: not silent"
+    );
     c.step(&surroundings(0), Some(&planner(0, 1)), &at(0));
     assert_eq!(c.silence(&time(100_100_000_000), None), None);
     assert_eq!(c.silence(&at(0), Some(0.1)), None);
     // `/clock` stopped at the last stamp; the monotonic clock went on: silent.
-    assert!(c.silence(&at(0), Some(0.100_001)).is_some_and(|h| is_hold(&h)));
+    assert!(
+        c.silence(&at(0), Some(0.100_001))
+            .is_some_and(|h| is_hold(&h))
+    );
     let now = time(100_100_000_001);
     let h = c.silence(&now, Some(0.0)).expect("silent");
     assert!(is_hold(&h));
@@ -249,4 +265,25 @@ fn merges_from_the_merge_lane_on_messages() {
         );
     }
     assert!((x.y - W).abs() < 1e-3 && x.x + 2.5 > 125.0, "{x:?}");
+}
+
+#[test]
+fn the_safe_state_still_stops_before_the_lane_end() {
+    // No planner state; the AV at 20 m/s with 15 m of merge lane left: braking at only the
+    // comfortable deceleration (20² / (2 · 1.7) ≈ 118 m) would leave the road, so the
+    // safe state brakes harder (IDM's lane-end stop).
+    let mut c = stage();
+    let mut s = surroundings(0);
+    s.lane_index = 0;
+    s.ego_speed_mps = 20.0;
+    s.remaining_distance_valid = true;
+    s.remaining_distance_m = 15.0;
+    let out = c.step(&s, None, &at(0));
+    assert!(out.planner_silent);
+    let a = f64::from(out.command.drive.acceleration);
+    assert!(a < -shipped_safe_decel() - 1.0, "{a}");
+    // Far from any lane end, the safe state is the comfortable deceleration itself.
+    s.remaining_distance_m = 2000.0;
+    let a = f64::from(c.step(&s, None, &at(1)).command.drive.acceleration);
+    assert!((a + shipped_safe_decel()).abs() < 1e-6, "{a}");
 }

@@ -166,8 +166,12 @@ fn silence_is_judged_by_the_callers_clock() {
     assert_eq!(st.silence(&sec_to_stamp(10.0 + bound), None), None);
     assert_eq!(st.silence(&sec_to_stamp(10.0), Some(bound)), None);
     // The simulated clock stopped at the last stamp, the monotonic one went on: silent.
-    let stopped = st.silence(&sec_to_stamp(10.0), Some(bound + 0.5)).expect("silent");
-    assert!(matches!(stopped, FailSafe::Silence { age_s, .. } if (age_s - bound - 0.5).abs() < 1e-9));
+    let stopped = st
+        .silence(&sec_to_stamp(10.0), Some(bound + 0.5))
+        .expect("silent");
+    assert!(
+        matches!(stopped, FailSafe::Silence { age_s, .. } if (age_s - bound - 0.5).abs() < 1e-9)
+    );
     let f = st.silence(&sec_to_stamp(12.0), Some(0.0)).expect("silent");
     assert!(matches!(f, FailSafe::Silence { age_s, max_age_s }
         if (age_s - 2.0).abs() < 1e-9 && max_age_s == bound));

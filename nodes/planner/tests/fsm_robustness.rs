@@ -68,7 +68,12 @@ fn inputs(rng: &mut ChaCha8Rng, now: f64, lanes: (u32, u32)) -> PlannerInputs {
     let risk = MergeRiskView {
         lead: side(rng),
         lag: side(rng),
-        threshold: value(rng, 0.0, 1.0),
+        // Mostly the planner's own threshold (a risk at another one is refused outright).
+        threshold: if rng.random_bool(0.8) {
+            PlannerConfig::default().merge.risk_threshold
+        } else {
+            value(rng, 0.0, 1.0)
+        },
     };
     PlannerInputs {
         ego: rng
@@ -129,7 +134,9 @@ fn run(cfg: PlannerConfig, seed: u64) -> usize {
             let needed_ok = match cfg.scenario {
                 Scenario::Merge if cfg.merge.strategy == MergeStrategy::Risk => {
                     ok(&inp.risk, now, |r| {
-                        r.lead.posterior.is_finite() && r.lag.posterior.is_finite()
+                        r.lead.posterior.is_finite()
+                            && r.lag.posterior.is_finite()
+                            && r.threshold == cfg.merge.risk_threshold
                     })
                 }
                 _ => ok(&inp.around, now, finite_around),

@@ -37,7 +37,8 @@ pub struct BridgeParams {
     /// before sim_bridge's clock (s, sim time); older, the AV holds (straight wheels,
     /// braking at `hold_decel_mps2`): the drive-by-wire watchdog.
     pub command_timeout_s: f64,
-    /// Real time: the hold command's deceleration (m/s², positive).
+    /// Real time: the hold command's deceleration (m/s², positive; firm, so that an AV left
+    /// without commands stops within its lane).
     pub hold_decel_mps2: f64,
     /// The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
     /// risk configuration's), the end rule and the speed windows.
@@ -56,8 +57,8 @@ impl Default for BridgeParams {
             start_timeout_s: 30.0,
             resend_s: 0.5,
             node_silence_s: 3.0,
-            command_timeout_s: 0.5,
-            hold_decel_mps2: 1.7,
+            command_timeout_s: 1.0,
+            hold_decel_mps2: 4.0,
             monitor: MonitorConfig::default(),
         }
     }
@@ -73,7 +74,11 @@ impl NodeConfig for BridgeParams {
         c.range("resend_s", self.resend_s, pos);
         c.range("node_silence_s", self.node_silence_s, pos);
         c.range("command_timeout_s", self.command_timeout_s, pos);
-        c.range("hold_decel_mps2", self.hold_decel_mps2, Range::closed(0.1, 10.0));
+        c.range(
+            "hold_decel_mps2",
+            self.hold_decel_mps2,
+            Range::closed(0.1, 10.0),
+        );
         c.group("monitor", |c| self.monitor.validate(c));
     }
 }

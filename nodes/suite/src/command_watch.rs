@@ -89,9 +89,17 @@ mod tests {
     #[test]
     fn the_newest_command_holds_until_it_is_older_than_the_timeout() {
         let mut w = CommandWatch::new(0.5, 0.5, 1.7);
-        assert_eq!(w.command(10.0), (cmd(0.0).with_steer(0.0), false));
+        let zero = EgoCommand {
+            accel: 0.0,
+            steer: 0.0,
+        };
+        assert_eq!(w.command(10.0), (zero, false));
         assert_eq!(w.received(10.0, 10.0, cmd(1.0)), Received::Taken);
-        assert_eq!(w.command(10.5), (cmd(1.0), false), "exactly the timeout: still applied");
+        assert_eq!(
+            w.command(10.5),
+            (cmd(1.0), false),
+            "exactly the timeout: still applied"
+        );
         let (c, held) = w.command(10.51);
         assert!(held);
         assert_eq!((c.accel, c.steer), (-1.7, 0.0));
@@ -108,16 +116,14 @@ mod tests {
         let mut w = CommandWatch::new(0.5, 0.5, 1.7);
         assert_eq!(w.received(10.0, 10.0, cmd(1.0)), Received::Taken);
         assert!(matches!(w.received(10.0, 1e6, cmd(4.0)), Received::Future(a) if a > 9e5));
-        assert_eq!(w.received(10.0, 10.5, cmd(2.0)), Received::Taken, "at the bound");
+        assert_eq!(
+            w.received(10.0, 10.5, cmd(2.0)),
+            Received::Taken,
+            "at the bound"
+        );
         assert_eq!(w.received(10.6, 10.6, cmd(f64::NAN)), Received::NonFinite);
         // The far-future command latched nothing: a normal one later is applied.
         assert_eq!(w.received(10.7, 10.7, cmd(0.5)), Received::Taken);
         assert_eq!(w.command(10.8), (cmd(0.5), false));
-    }
-
-    impl EgoCommand {
-        fn with_steer(self, steer: f64) -> Self {
-            EgoCommand { steer, ..self }
-        }
     }
 }

@@ -151,8 +151,8 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let (text, text_name) = shipped_defaults::<ControllerConfig>()?;
     let loaded = load::<ControllerConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     let map = loaded.map(&fqn)?;
-    let stage = ControllerStage::new(&loaded.config, &map)
-        .map_err(|e| NodeError::stage_config(NAME, e))?;
+    let stage =
+        ControllerStage::new(&loaded.config, &map).map_err(|e| NodeError::stage_config(NAME, e))?;
     let timeout_ns = (loaded.config.fail_safe.planner_timeout_s * 1e9) as i64;
     let node = &mut ns.node;
     let surroundings =

@@ -161,7 +161,9 @@ impl Node for PlannerNode {
         let silent = match self.clock_mode {
             ClockMode::Realtime => {
                 let now = riskmerge_ros::clock::to_msg_time(rt.clock.now());
-                self.stage.silence(&now, rt.quiet_s()).map(|f| f.to_string())
+                self.stage
+                    .silence(&now, rt.quiet_s())
+                    .map(|f| f.to_string())
             }
             ClockMode::Lockstep => None,
         };

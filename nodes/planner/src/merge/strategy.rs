@@ -30,7 +30,10 @@ pub fn check_risk(
             own: threshold,
         });
     }
-    for (side, r, n) in [("lead", &risk.lead, around.lead), ("lag", &risk.lag, around.lag)] {
+    for (side, r, n) in [
+        ("lead", &risk.lead, around.lead),
+        ("lag", &risk.lag, around.lag),
+    ] {
         if !r.seen && n.is_some() {
             return Err(Invalid::UnseenSide {
                 side: side.to_owned(),

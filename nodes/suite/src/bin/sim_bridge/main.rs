@@ -185,10 +185,8 @@ fn run(
     let mut rate = Rate::from_hz(suite.rate_hz, wall0);
     let mut step: u64 = 0;
     let mut last_state: u8 = 0;
-    let mut command = EgoCommand {
-        accel: 0.0,
-        steer: 0.0,
-    };
+    // Set each step: lockstep the step's own command, real time the watchdog's.
+    let mut command: EgoCommand;
     let mut pending_events: Vec<ManeuverEvent> = Vec::new();
     let mut watch_cmd = CommandWatch::new(
         run.command_timeout_s,
@@ -235,7 +233,9 @@ fn run(
                     let stamp = riskmerge_msgs::time::to_sec(&c.header.stamp);
                     let why = match watch_cmd.received(now, stamp, command_of(&c)) {
                         Received::Taken => None,
-                        Received::NonFinite => Some("non-finite /control/command rejected".to_owned()),
+                        Received::NonFinite => {
+                            Some("non-finite /control/command rejected".to_owned())
+                        }
                         Received::Future(s) => Some(format!(
                             "/control/command stamped {s:.3} s beyond the clock + suite.max_future_s rejected"
                         )),
