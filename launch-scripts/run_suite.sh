@@ -160,13 +160,18 @@ case "$strategy" in
       || { echo "riskmerge gaps failed (logs: $log_dir/gaps.log)" >&2; tail -n 5 "$log_dir/gaps.log" >&2; exit 2; }
     planner_args+=(--params-file "$log_dir/critical_gaps.param.yaml") ;;
 esac
-declare -A own_args=(
-  [sim_bridge]="${sim_args[*]@Q}"
-  [perception]="$(printf '%q ' --params-file "$cfg/perception.param.yaml" --params-file "$map_file" -p "target_lane:=$target_lane")"
-  [risk_assessment]="$(printf '%q ' --params-file "$cfg/risk_assessment.param.yaml")"
-  [planner]="${planner_args[*]@Q}"
-  [controller]="$(printf '%q ' --params-file "$cfg/controller.param.yaml" --params-file "$map_file")"
-)
+# Each node's own arguments, as an array (no string is ever re-parsed by the shell).
+own_args_of() { # node -> the array `own`
+  case "$1" in
+    sim_bridge) own=("${sim_args[@]}") ;;
+    perception) own=(--params-file "$cfg/perception.param.yaml" --params-file "$map_file"
+      -p "target_lane:=$target_lane") ;;
+    risk_assessment) own=(--params-file "$cfg/risk_assessment.param.yaml") ;;
+    planner) own=("${planner_args[@]}") ;;
+    controller) own=(--params-file "$cfg/controller.param.yaml" --params-file "$map_file") ;;
+    *) own=() ;;
+  esac
+}
 
 pids=()
 declare -A pid_name=() respawns=()
@@ -259,10 +264,10 @@ for i in "${!faults[@]}"; do
 done
 for n in "${nodes[@]}"; do
   [ "$n" = sim_bridge ] && continue
-  eval "own=(${own_args[$n]})"
+  own_args_of "$n"
   start "$n" "${common[@]}" "${own[@]}"
 done
-eval "own=(${own_args[sim_bridge]})"
+own_args_of sim_bridge
 start sim_bridge "${common[@]}" "${own[@]}"
 sim_pid=${pids[-1]}
 

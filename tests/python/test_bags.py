@@ -517,6 +517,20 @@ def check_bare_with_rosbags(path: Path) -> Counter:
     return counts
 
 
+def trailing_holds(bag: Path) -> int:
+    """The /control/command messages after the last step's own: stamped like the last one,
+    straight wheels, braking at the controller's fail-safe deceleration."""
+    from mcap_ros2.reader import read_ros2_messages
+    files = sorted(bag.glob('*.mcap')) if bag.is_dir() else [bag]
+    cmds = [m.ros_msg for f in files for m in read_ros2_messages(str(f), topics=['/control/command'])]
+    if not cmds:
+        return 0
+    last = max((c.header.stamp.sec, c.header.stamp.nanosec) for c in cmds)
+    at_last = [c for c in cmds if (c.header.stamp.sec, c.header.stamp.nanosec) == last]
+    holds = [c for c in at_last[1:] if c.drive.steering_angle == 0.0 and c.drive.acceleration < 0]
+    return len(holds)
+
+
 def assert_nothing_lost(report: dict, summary: dict) -> None:
     """Recorder counts against what the suite published (see PER_STEP) and against the DDS
     writers' own sequence numbers (every writer's samples 1..last, none missing)."""
@@ -528,10 +542,16 @@ def assert_nothing_lost(report: dict, summary: dict) -> None:
             assert w['gaps'] == 0, (topic, w)
     for topic in PER_STEP:
         n = counts[topic]
+        per_step = n
+        if topic == '/control/command' and summary['clock_mode'] == 'realtime':
+            # Once sim_bridge has stopped, the controller sees its perception go silent (by
+            # the monotonic clock) and publishes its hold command until it is stopped too:
+            # those trail the run, stamped with the last sim time (its /clock stopped).
+            per_step -= trailing_holds(Path(report['bag']))
         if resends == 0:
-            assert n == steps + 1, (topic, n, steps)
+            assert per_step == steps + 1, (topic, per_step, n, steps)
         else:
-            assert steps + 1 <= n <= steps + 1 + resends, (topic, n, steps, resends)
+            assert steps + 1 <= per_step <= steps + 1 + resends, (topic, per_step, steps, resends)
         [w] = writers[topic]
         assert (w['first'], w['last'], w['received']) == (1, n, n), (topic, w)
     assert counts['/planner/events'] == events

@@ -122,3 +122,29 @@ def test_respawn_backs_off_and_stops_at_its_limit(tmp_path: Path) -> None:
     assert not marker.exists(), 'an argument was evaluated by the shell'
     # The planner's log names the file verbatim.
     assert f'$(touch${{IFS}}{marker}).yaml' in (log_dir / 'planner.log').read_text()
+
+
+def test_lockstep_refuses_to_start_beside_foreign_writers(tmp_path: Path) -> None:
+    # A foreign participant (an orphaned controller of an earlier run, say) already writes
+    # /control/command on the domain: the lockstep run must not start, and says why.
+    import test_dds_interop as dds
+    from cyclonedds.domain import DomainParticipant
+    from cyclonedds.pub import DataWriter
+    from cyclonedds.topic import Topic
+
+    env = env_for(tmp_path)
+    dp = DomainParticipant(int(env['ROS_DOMAIN_ID']))
+    ack = dds.TYPES['ackermann_msgs/AckermannDriveStamped']
+    writer = DataWriter(dp, Topic(dp, 'rt/control/command', ack), qos=dds.RELIABLE)
+    try:
+        r = subprocess.run(
+            [LAUNCH, '--no-build', '--no-record', '--log-dir', tmp_path / 'logs',
+             '--clock', 'lockstep', '--timeout', '120'],
+            env=env, capture_output=True, text=True, timeout=180)
+    finally:
+        del writer, dp
+    assert r.returncode != 0, r.stdout[-2000:]
+    log = (tmp_path / 'logs' / 'sim_bridge.log').read_text()
+    assert 'foreign writers on this domain: /control/command (2 writer(s), expected 1)' in log, \
+        log[-2000:]
+    assert 'summary:' not in r.stdout or '"steps":0' in r.stdout, r.stdout[-2000:]

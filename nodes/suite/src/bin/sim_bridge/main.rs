@@ -169,6 +169,9 @@ fn run(
         run.start_timeout_s,
         shutdown,
     )?;
+    if suite.clock_mode == ClockMode::Lockstep {
+        peers::refuse_foreign_writers(node, run.perception, shutdown)?;
+    }
     out.event(
         sim.as_ref(),
         &spec,

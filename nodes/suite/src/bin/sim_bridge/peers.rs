@@ -1,7 +1,9 @@
 //! Start-up: sim_bridge publishes step 0 only once the other nodes are there (the writers of
 //! the command, the planner state and events, the readers of its output) and, with a
 //! recorder, once the recorder reads every topic — so no node misses the first step and
-//! the bag holds the whole run.
+//! the bag holds the whole run. A lockstep run then refuses to start while foreign writers
+//! publish its topics on its domain ([`refuse_foreign_writers`]): an orphaned suite of an
+//! earlier run would answer its steps.
 
 use std::time::Duration;
 
@@ -66,6 +68,50 @@ pub fn wait_for_peers(
     } else {
         Err(NodeError::Run(format!(
             "the other nodes were not discovered within {start_timeout_s} s (need writers of {command}, {state}, {events} and {readers} reader(s) of {input_topic})"
+        )))
+    }
+}
+
+/// How long discovery is given, once the suite's own nodes are there, to show writers of
+/// another suite on the same domain (SPDP announces every participant at once on start).
+const FOREIGN_SETTLE: Duration = Duration::from_millis(500);
+
+/// Lockstep: an error naming every topic with more writers than the suite's own — `/clock`,
+/// `/sim/ground_truth` (and, with ground-truth perception, `/perception/surroundings`) are
+/// sim_bridge's alone; `/control/command`, `/planner/state` and `/planner/events` have one
+/// writer each. Another writer answers or feeds the steps of this run (an orphaned node of
+/// an earlier run on the same domain, another suite): the run would not be the one asked for.
+pub fn refuse_foreign_writers(
+    node: &NodeHandle,
+    perception: PerceptionKind,
+    shutdown: &Shutdown,
+) -> Result<(), NodeError> {
+    if shutdown.wait_timeout(FOREIGN_SETTLE) {
+        return Ok(());
+    }
+    let mut expected = vec![
+        (node.resolve_topic(riskmerge_ros::clock::CLOCK_TOPIC)?, 0),
+        (node.resolve_topic(topics::GROUND_TRUTH)?, 0),
+        (node.resolve_topic(topics::COMMAND)?, 1),
+        (node.resolve_topic(topics::PLANNER_STATE)?, 1),
+        (node.resolve_topic(topics::PLANNER_EVENTS)?, 1),
+    ];
+    if perception == PerceptionKind::GroundTruth {
+        expected.push((node.resolve_topic(topics::SURROUNDINGS)?, 0));
+    }
+    let extra: Vec<String> = expected
+        .iter()
+        .filter_map(|(t, n)| {
+            let have = node.publisher_count(t);
+            (have > *n).then(|| format!("{t} ({have} writer(s), expected {n})"))
+        })
+        .collect();
+    if extra.is_empty() {
+        Ok(())
+    } else {
+        Err(NodeError::Run(format!(
+            "foreign writers on this domain: {}; refusing to start a lockstep run (stop the other suite, e.g. an orphaned node of an earlier run, or use another --domain)",
+            extra.join(", ")
         )))
     }
 }
