@@ -81,6 +81,12 @@ controller:
       # Deceleration of the safe state and of the hold command (m/s², positive; comfortable
       # braking).
       safe_decel_mps2: 1.7
+      # Real time: a `Surroundings` older than this at the node's clock when the controller acts
+      # (s; a late perception) is not steered by: the stale hold instead.
+      surroundings_timeout_s: 0.3
+      # The stale hold's deceleration (m/s², positive; firmer than `safe_decel_mps2`: the AV is
+      # blind, straight wheels).
+      stale_decel_mps2: 3.0
     # Bounds on the planner's acceleration override (`crate::stage`).
     planner_limits:
       # Lowest acceleration override applied (m/s², negative: braking).

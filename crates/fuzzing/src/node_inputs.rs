@@ -6,7 +6,9 @@
 //! [len bytes of CDR with encapsulation header]`, decoded as the message type the tag
 //! names (undecodable records are dropped, as the nodes do). Checked: no panic; perception
 //! outputs only finite values; the risk stage's probabilities are in [0, 1] and nothing
-//! but a TTC is infinite; the planner's command override and timers are finite.
+//! but a TTC is infinite; the planner's command override and timers are finite, and it
+//! starts a maneuver only on fresh (by its clock: `Clock` records), plausible surroundings
+//! with no stale stream and a fresh risk below its own threshold ([`assert_safe_start`]).
 
 use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
@@ -149,6 +151,58 @@ fn risk(data: &[u8]) {
     }
 }
 
+/// The planner's safety property, judged from the inputs alone: a maneuver starts only on
+/// a `Surroundings` that passes the boundary checks, lists no stale sensor stream and is
+/// fresh at the planner's clock `now`, with a merge risk that is fresh too, compared
+/// against the planner's own threshold, and below it on both sides (an unseen side counts
+/// as 0 only when the surroundings have no vehicle there).
+fn assert_safe_start(cfg: &PlannerConfig, s: &Surroundings, risk: Option<&MergeRisk>, now: f64) {
+    let bound = f64::from(cfg.freshness_cycles) * cfg.input_period_s;
+    let fresh = |t: &Time| (now - secs(t)).abs() <= bound + 1e-9;
+    assert!(
+        riskmerge_msgs::checks::check_surroundings(s).is_ok(),
+        "start on implausible surroundings"
+    );
+    assert!(
+        s.stale_sensors.is_empty(),
+        "start with stale sensor streams"
+    );
+    assert!(
+        fresh(&s.header.stamp),
+        "start on surroundings of {} at {now}",
+        secs(&s.header.stamp)
+    );
+    let Some(r) = risk else {
+        panic!("maneuver start without a merge risk");
+    };
+    assert!(
+        fresh(&r.header.stamp),
+        "start on a risk of {} at {now}",
+        secs(&r.header.stamp)
+    );
+    let own = cfg.merge.risk_threshold;
+    assert!(
+        r.threshold == own,
+        "start on a risk at threshold {} (own {own})",
+        r.threshold
+    );
+    for (side, x, there) in [
+        ("lead", &r.lead, s.lead.present),
+        ("lag", &r.lag, s.lag.present),
+    ] {
+        let used = if x.vehicle_seen {
+            x.posterior
+        } else {
+            assert!(
+                !there,
+                "start on a risk calling the occupied {side} side empty"
+            );
+            0.0
+        };
+        assert!(used < own, "start with {side} posterior {used} >= {own}");
+    }
+}
+
 fn planner(data: &[u8]) {
     let stage_cfg = StageConfig {
         ego_length_m: 4.5,
@@ -156,24 +210,42 @@ fn planner(data: &[u8]) {
         scenario_label: "fuzz".to_owned(),
         seed: 1,
     };
-    let Ok(mut stage) = PlannerStage::new(PlannerConfig::default(), stage_cfg) else {
+    let cfg = PlannerConfig::default();
+    let Ok(mut stage) = PlannerStage::new(cfg.clone(), stage_cfg) else {
         panic!("default planner config rejected");
     };
     let mut risk: Option<MergeRisk> = None;
+    // The planner's clock: the newest `Clock` record (real time, judged at the node's
+    // clock), else each surroundings' own stamp (lockstep).
+    let mut clock: Option<Time> = None;
     for (tag, payload) in records(data) {
-        if tag % 2 == 0 {
-            risk = decode::<MergeRisk>(payload).or(risk);
-            continue;
+        match tag % 3 {
+            0 => {
+                risk = decode::<MergeRisk>(payload).or(risk);
+                continue;
+            }
+            2 => {
+                clock = decode::<Clock>(payload).map(|c| c.clock).or(clock);
+                continue;
+            }
+            _ => {}
         }
         let Some(s) = decode::<Surroundings>(payload) else {
             continue;
         };
-        let out = stage.step(Some(&s), risk.as_ref(), &s.header.stamp);
+        let now = clock.clone().unwrap_or_else(|| s.header.stamp.clone());
+        let out = stage.step(Some(&s), risk.as_ref(), &now);
         assert_finite("accel_override_mps2", out.state.accel_override_mps2);
         assert!(
             !out.state.time_in_state_s.is_nan(),
             "time_in_state_s is NaN"
         );
+        let started = out.events.iter().any(|e| {
+            e.event == riskmerge_msgs::riskmerge_msgs::msg::ManeuverEvent::EVENT_MANEUVER_START
+        });
+        if started {
+            assert_safe_start(&cfg, &s, risk.as_ref(), secs(&now));
+        }
     }
 }
 

@@ -257,16 +257,18 @@ impl NodeHandle {
             .count()
     }
 
-    /// Writers of other participants (this participant's own not counted) discovered on a
-    /// resolved topic name.
+    /// Writers of other participants (this participant's own not counted, also when its
+    /// own announcements come back over a second interface) discovered on a resolved topic
+    /// name.
     pub fn publisher_count(&self, resolved_topic: &str) -> usize {
+        use rustdds::RTPSEntity;
         let dds = dds_topic_name(resolved_topic);
-        self.context
-            .context
-            .domain_participant()
-            .discovered_writers()
+        let dp = self.context.context.domain_participant();
+        let own = dp.guid().prefix;
+        dp.discovered_writers()
             .iter()
             .filter(|w| w.publication_topic_data.topic_name == dds)
+            .filter(|w| w.writer_proxy.remote_writer_guid.prefix != own)
             .count()
     }
 

@@ -160,6 +160,12 @@ pub struct FailSafeConfig {
     /// Deceleration of the safe state and of the hold command (m/s², positive;
     /// comfortable braking).
     pub safe_decel_mps2: f64,
+    /// Real time: a `Surroundings` older than this at the node's clock when the controller
+    /// acts (s; a late perception) is not steered by: the stale hold instead.
+    pub surroundings_timeout_s: f64,
+    /// The stale hold's deceleration (m/s², positive; firmer than `safe_decel_mps2`: the
+    /// AV is blind, straight wheels).
+    pub stale_decel_mps2: f64,
 }
 
 impl Default for FailSafeConfig {
@@ -167,6 +173,8 @@ impl Default for FailSafeConfig {
         FailSafeConfig {
             planner_timeout_s: 0.1,
             safe_decel_mps2: 1.7,
+            surroundings_timeout_s: 0.3,
+            stale_decel_mps2: 3.0,
         }
     }
 }
@@ -179,6 +187,15 @@ impl FailSafeConfig {
         let d = self.safe_decel_mps2;
         check(
             "fail_safe.safe_decel_mps2",
+            d,
+            (0.1..=9.0).contains(&d),
+            "in [0.1, 9] m/s²",
+        )?;
+        let t = self.surroundings_timeout_s;
+        check("fail_safe.surroundings_timeout_s", t, t > 0.0, "> 0 s")?;
+        let d = self.stale_decel_mps2;
+        check(
+            "fail_safe.stale_decel_mps2",
             d,
             (0.1..=9.0).contains(&d),
             "in [0.1, 9] m/s²",

@@ -31,8 +31,10 @@
 //!    node's clock, never the input's own stamp): the *safe state* (keep the current lane,
 //!    decelerate at `safe_decel_mps2`, or harder where IDM in the current lane asks for it:
 //!    a front vehicle, the lane's end), [`ControlStep::planner_silent`];
-//! 2. a `Surroundings` failing [`riskmerge_msgs::checks::check_surroundings`]: the *hold*
-//!    command (straight wheels, −`safe_decel_mps2`), [`Fallback::Implausible`];
+//! 2. a `Surroundings` older than `surroundings_timeout_s` at `now` (real time, a late
+//!    perception): straight wheels, −`stale_decel_mps2`, [`Fallback::StaleSurroundings`];
+//!    one failing [`riskmerge_msgs::checks::check_surroundings`]: the *hold* command
+//!    (straight wheels, −`safe_decel_mps2`), [`Fallback::Implausible`];
 //! 3. a non-finite command: replaced by the command of the safe state
 //!    ([`Fallback::NonFiniteCommand`]), and when that is not finite either by hold
 //!    ([`Fallback::NonFiniteSafeCommand`]);
@@ -82,6 +84,15 @@ pub enum Fallback {
     /// The command of the safe state was not finite either: hold.
     #[error("non-finite command and safe command replaced by the hold command")]
     NonFiniteSafeCommand,
+    /// The `Surroundings` was older than `fail_safe.surroundings_timeout_s` at the node's
+    /// clock: straight wheels, braking at `fail_safe.stale_decel_mps2`.
+    #[error("surroundings {age_s:.3} s old (> {max_age_s:.3} s): straight wheels, braking")]
+    StaleSurroundings {
+        /// Its age at the node's clock (s).
+        age_s: f64,
+        /// `fail_safe.surroundings_timeout_s`.
+        max_age_s: f64,
+    },
 }
 
 /// What the stage refused or bounded in the planner state it was given.
@@ -131,6 +142,8 @@ pub struct ControllerStage {
     cut_in: CutInConfig,
     planner_timeout_ns: i64,
     safe_decel_mps2: f64,
+    surroundings_timeout_ns: i64,
+    stale_decel_mps2: f64,
     limits: crate::config::PlannerLimits,
     lane_width_m: f64,
     lanes: (i32, i32),
@@ -167,6 +180,8 @@ impl ControllerStage {
             cut_in: cfg.cut_in,
             planner_timeout_ns: (cfg.fail_safe.planner_timeout_s * NANOS_PER_S) as i64,
             safe_decel_mps2: cfg.fail_safe.safe_decel_mps2,
+            surroundings_timeout_ns: (cfg.fail_safe.surroundings_timeout_s * NANOS_PER_S) as i64,
+            stale_decel_mps2: cfg.fail_safe.stale_decel_mps2,
             limits: cfg.planner_limits,
             lane_width_m,
             lanes: (i32::from(map.lowest_lane), i32::from(map.highest_lane)),
@@ -229,6 +244,21 @@ impl ControllerStage {
                 &safe
             }
         };
+        let age_ns = nanos(now) - nanos(&s.header.stamp);
+        if age_ns > self.surroundings_timeout_ns {
+            // Real time, a late perception: steering on it would chase where the AV was.
+            let mut command = self.hold(s.header.clone());
+            command.drive.acceleration = -self.stale_decel_mps2 as f32;
+            return ControlStep {
+                command,
+                planner_silent,
+                fallback: Some(Fallback::StaleSurroundings {
+                    age_s: age_ns as f64 / NANOS_PER_S,
+                    max_age_s: self.surroundings_timeout_ns as f64 / NANOS_PER_S,
+                }),
+                planner_fault,
+            };
+        }
         if let Err(e) = check_surroundings(s) {
             // Nothing of it can be trusted: straight wheels, comfortable braking.
             return ControlStep {

@@ -287,3 +287,24 @@ fn the_safe_state_still_stops_before_the_lane_end() {
     let a = f64::from(c.step(&s, None, &at(1)).command.drive.acceleration);
     assert!((a + shipped_safe_decel()).abs() < 1e-6, "{a}");
 }
+
+#[test]
+fn late_surroundings_are_not_steered_by() {
+    // Judged at the caller's clock: 0.3 s old is the bound (shipped), older is the stale hold.
+    let mut c = stage();
+    let mut s = surroundings(0);
+    s.cross_track_error_m = 1.0; // something to steer for
+    let ok = c.step(&s, Some(&planner(0, 1)), &time(100_300_000_000));
+    assert_eq!(ok.fallback, None);
+    assert!(ok.command.drive.steering_angle.abs() > 1e-4);
+    let late = c.step(&s, Some(&planner(0, 1)), &time(100_300_000_001));
+    assert!(
+        matches!(late.fallback, Some(Fallback::StaleSurroundings { age_s, max_age_s })
+            if (age_s - 0.3).abs() < 1e-6 && max_age_s == 0.3),
+        "{:?}",
+        late.fallback
+    );
+    assert_eq!(late.command.drive.steering_angle, 0.0);
+    assert_eq!(late.command.drive.acceleration, -3.0);
+    assert_eq!(late.command.header, s.header);
+}

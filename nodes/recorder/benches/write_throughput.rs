@@ -41,15 +41,21 @@ fn main() {
         cycles,
         cycles as f64 * 0.02
     );
-    for compression in [
+    // Durable (the recorder: fdatasync per closed chunk, directory fsync on create) beside
+    // not, so the cost of durability is measured in one run.
+    let runs = [
         ChunkCompression::None,
         ChunkCompression::Zstd,
         ChunkCompression::Lz4,
-    ] {
-        let path = dir.join(format!("{compression:?}.mcap"));
+    ]
+    .into_iter()
+    .flat_map(|c| [(c, false), (c, true)]);
+    for (compression, durable) in runs {
+        let path = dir.join(format!("{compression:?}_{durable}.mcap"));
         let options = WriterOptions {
             chunk_interval: Duration::from_millis(500),
             compression,
+            durable,
             ..WriterOptions::default()
         };
         let start = Instant::now();
@@ -79,7 +85,12 @@ fn main() {
         let payload_mb = (cycle_bytes as f64 * cycles as f64) / 1e6;
         let file_mb = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
         println!(
-            "{compression:?}: {n} msgs in {secs:.3} s = {:.0} msgs/s, {:.1} MB/s payload; file {file_mb:.1} MB",
+            "{compression:?} {}: {n} msgs in {secs:.3} s = {:.0} msgs/s, {:.1} MB/s payload; file {file_mb:.1} MB",
+            if durable {
+                "fdatasync per chunk"
+            } else {
+                "no fsync"
+            },
             n as f64 / secs,
             payload_mb / secs
         );

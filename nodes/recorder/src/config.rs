@@ -143,6 +143,7 @@ impl RecorderConfig {
             chunk_interval: Duration::from_secs_f64(self.chunk_interval_s),
             chunk_size: u64::try_from(self.chunk_size_bytes).unwrap_or(1024),
             compression: self.compression,
+            ..WriterOptions::default()
         }
     }
 

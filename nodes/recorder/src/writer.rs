@@ -58,6 +58,9 @@ pub struct WriterOptions {
     pub chunk_size: u64,
     /// Chunk compression.
     pub compression: ChunkCompression,
+    /// `fdatasync` every closed chunk and fsync the directory on create (the recorder's
+    /// setting; `false` only to measure what durability costs, `benches/write_throughput`).
+    pub durable: bool,
 }
 
 impl Default for WriterOptions {
@@ -66,6 +69,7 @@ impl Default for WriterOptions {
             chunk_interval: Duration::from_millis(500),
             chunk_size: 4 << 20,
             compression: ChunkCompression::Zstd,
+            durable: true,
         }
     }
 }
@@ -126,8 +130,9 @@ impl BagWriter {
         let file = File::create(path).map_err(BagError::io(path))?;
         let sync = file.try_clone().map_err(BagError::io(path))?;
         match path.parent() {
-            Some(p) if !p.as_os_str().is_empty() => sync_dir(p)?,
-            _ => sync_dir(Path::new("."))?,
+            Some(p) if !p.as_os_str().is_empty() && options.durable => sync_dir(p)?,
+            _ if options.durable => sync_dir(Path::new("."))?,
+            _ => {}
         }
         let compression = match options.compression {
             ChunkCompression::None => None,
@@ -334,7 +339,9 @@ impl BagWriter {
         self.inner.flush().map_err(BagError::mcap(&self.path))?;
         if closed {
             self.chunks_flushed += 1;
-            self.sync.sync_data().map_err(BagError::io(&self.path))?;
+            if self.options.durable {
+                self.sync.sync_data().map_err(BagError::io(&self.path))?;
+            }
         }
         Ok(())
     }
@@ -400,7 +407,9 @@ impl BagWriter {
         self.inner.finish().map_err(BagError::mcap(&self.path))?;
         let mut out = self.inner.into_inner();
         std::io::Write::flush(&mut out).map_err(BagError::io(&self.path))?;
-        out.get_ref().sync_all().map_err(BagError::io(&self.path))?;
+        if self.options.durable {
+            out.get_ref().sync_all().map_err(BagError::io(&self.path))?;
+        }
         Ok(summary)
     }
 }

@@ -43,6 +43,8 @@ struct ControllerNode {
     planner_silent: bool,
     /// Real time: perception silent, hold commands going out.
     perception_silent: bool,
+    /// The last cycle's surroundings were late (the stale hold).
+    stale: Option<String>,
     last_hold_ns: i64,
 }
 
@@ -68,6 +70,10 @@ impl Node for ControllerNode {
         };
         let out = self.stage.step(&s, p.as_ref(), &now);
         self.planner_silent = out.planner_silent;
+        self.stale = match &out.fallback {
+            Some(f @ Fallback::StaleSurroundings { .. }) => Some(f.to_string()),
+            _ => None,
+        };
         if let Some(f) = &out.planner_fault {
             rt.counters.rejected += 1;
             rt.warn("planner_state", &format!("/planner/state: {f}"));
@@ -80,6 +86,11 @@ impl Node for ControllerNode {
             Some(Fallback::Implausible(e)) => {
                 rt.counters.rejected += 1;
                 rt.warn("input", &format!("{}: rejected: {e}", self.input_topic));
+            }
+            Some(f @ Fallback::StaleSurroundings { .. }) => {
+                rt.counters.fail_safe += 1;
+                rt.warn("stale", &format!("{}: {f}", self.input_topic));
+                self.perception_silent = false;
             }
             Some(f @ (Fallback::NonFiniteCommand | Fallback::NonFiniteSafeCommand)) => {
                 rt.counters.rejected += 1;
@@ -139,6 +150,8 @@ impl Node for ControllerNode {
     ) -> Option<String> {
         if self.perception_silent {
             Some("perception silent: straight wheels and braking".to_owned())
+        } else if let Some(why) = &self.stale {
+            Some(why.clone())
         } else {
             self.planner_silent
                 .then(|| "planner silent: holding the lane and decelerating".to_owned())
@@ -166,6 +179,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         command: node.publisher(topics::COMMAND, topics::pipeline())?,
         planner_silent: false,
         perception_silent: false,
+        stale: None,
         last_hold_ns: i64::MIN / 2,
     };
     let mut rt = Runtime::new(node, loaded.use_sim_time)?;
