@@ -211,7 +211,7 @@ fn planner(data: &[u8]) {
         seed: 1,
     };
     let cfg = PlannerConfig::default();
-    let Ok(mut stage) = PlannerStage::new(cfg.clone(), stage_cfg) else {
+    let Ok(mut stage) = PlannerStage::new(cfg, stage_cfg) else {
         panic!("default planner config rejected");
     };
     let mut risk: Option<MergeRisk> = None;
