@@ -31,10 +31,10 @@
 //!    node's clock, never the input's own stamp): the *safe state* (keep the current lane,
 //!    decelerate at `safe_decel_mps2`, or harder where IDM in the current lane asks for it:
 //!    a front vehicle, the lane's end), [`ControlStep::planner_silent`];
-//! 2. a `Surroundings` older than `surroundings_timeout_s` at `now` (real time, a late
-//!    perception): straight wheels, −`stale_decel_mps2`, [`Fallback::StaleSurroundings`];
-//!    one failing [`riskmerge_msgs::checks::check_surroundings`]: the *hold* command
-//!    (straight wheels, −`safe_decel_mps2`), [`Fallback::Implausible`];
+//! 2. a `Surroundings` failing [`riskmerge_msgs::checks::check_surroundings`]: the *hold*
+//!    command (straight wheels, −`safe_decel_mps2`), [`Fallback::Implausible`]; a plausible
+//!    one older than `surroundings_timeout_s` at `now` (real time, a late perception):
+//!    straight wheels, −`stale_decel_mps2`, [`Fallback::StaleSurroundings`];
 //! 3. a non-finite command: replaced by the command of the safe state
 //!    ([`Fallback::NonFiniteCommand`]), and when that is not finite either by hold
 //!    ([`Fallback::NonFiniteSafeCommand`]);
@@ -244,6 +244,15 @@ impl ControllerStage {
                 &safe
             }
         };
+        if let Err(e) = check_surroundings(s) {
+            // Nothing of it can be trusted: straight wheels, comfortable braking.
+            return ControlStep {
+                command: self.hold(s.header.clone()),
+                planner_silent,
+                fallback: Some(Fallback::Implausible(e)),
+                planner_fault,
+            };
+        }
         let age_ns = nanos(now) - nanos(&s.header.stamp);
         if age_ns > self.surroundings_timeout_ns {
             // Real time, a late perception: steering on it would chase where the AV was.
@@ -256,15 +265,6 @@ impl ControllerStage {
                     age_s: age_ns as f64 / NANOS_PER_S,
                     max_age_s: self.surroundings_timeout_ns as f64 / NANOS_PER_S,
                 }),
-                planner_fault,
-            };
-        }
-        if let Err(e) = check_surroundings(s) {
-            // Nothing of it can be trusted: straight wheels, comfortable braking.
-            return ControlStep {
-                command: self.hold(s.header.clone()),
-                planner_silent,
-                fallback: Some(Fallback::Implausible(e)),
                 planner_fault,
             };
         }
