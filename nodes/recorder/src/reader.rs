@@ -358,7 +358,7 @@ where
                 Err(e) => Next::Damaged(format!("chunk: {e}")),
             },
             op::SCHEMA | op::CHANNEL | op::MESSAGE | op::METADATA | op::DATA_END => {
-                match mcap::parse_record(opcode, &body) {
+                match parse_bounded(opcode, &body) {
                     Ok(r) => self.handle(r).map_err(Err)?,
                     Err(e) => Next::Damaged(format!("record (opcode 0x{opcode:02x}): {e}")),
                 }
@@ -467,7 +467,7 @@ fn summary_channels(
             if file.read_exact_at(&mut body, at + RECORD_PREFIX).is_err() {
                 break;
             }
-            match mcap::parse_record(prefix[0], &body) {
+            match parse_bounded(prefix[0], &body) {
                 Ok(Record::Schema { header, data }) => {
                     schemas.insert(
                         header.id,
@@ -517,13 +517,88 @@ fn check_record_len(opcode: u8, len: u64, after: u64, options: &ReadOptions) -> 
     Ok(())
 }
 
+/// Why a length prefix inside record `body` (opcode `opcode`) claims more bytes than the
+/// body holds, if one does. mcap 0.26 allocates a string's or a map's buffer from its
+/// length field before reading it, so a 4 GiB claim inside a 100-byte record would be a
+/// 4 GiB allocation (found by the `mcap_reader` fuzz target): every prefix of the records
+/// this reader parses (schema, channel, metadata) is checked against the bytes left first.
+fn inner_lengths_unfit(opcode: u8, body: &[u8]) -> Option<String> {
+    struct Cur<'a>(&'a [u8]);
+    impl Cur<'_> {
+        fn skip(&mut self, n: usize, what: &str) -> Result<(), String> {
+            if n > self.0.len() {
+                return Err(format!(
+                    "{what}: {n} byte(s) claimed, {} left",
+                    self.0.len()
+                ));
+            }
+            self.0 = &self.0[n..];
+            Ok(())
+        }
+        fn prefixed(&mut self, what: &str) -> Result<usize, String> {
+            let Some((len, rest)) = self.0.split_first_chunk::<4>() else {
+                return Err(format!("{what}: no length"));
+            };
+            let n = u32::from_le_bytes(*len) as usize;
+            self.0 = rest;
+            if n > self.0.len() {
+                return Err(format!(
+                    "{what}: {n} byte(s) claimed, {} left",
+                    self.0.len()
+                ));
+            }
+            Ok(n)
+        }
+        fn string(&mut self, what: &str) -> Result<(), String> {
+            let n = self.prefixed(what)?;
+            self.skip(n, what)
+        }
+        fn map(&mut self, what: &str) -> Result<(), String> {
+            let n = self.prefixed(what)?;
+            let mut inner = Cur(&self.0[..n]);
+            while !inner.0.is_empty() {
+                inner.string(what)?;
+                inner.string(what)?;
+            }
+            self.skip(n, what)
+        }
+    }
+    let mut c = Cur(body);
+    let checked = match opcode {
+        op::SCHEMA => c
+            .skip(2, "schema id")
+            .and_then(|()| c.string("schema name"))
+            .and_then(|()| c.string("schema encoding"))
+            .and_then(|()| c.string("schema data")),
+        op::CHANNEL => c
+            .skip(4, "channel ids")
+            .and_then(|()| c.string("channel topic"))
+            .and_then(|()| c.string("channel message encoding"))
+            .and_then(|()| c.map("channel metadata")),
+        op::METADATA => c
+            .string("metadata name")
+            .and_then(|()| c.map("metadata entries")),
+        _ => Ok(()),
+    };
+    checked.err()
+}
+
+/// `mcap::parse_record` once every inner length prefix fits the body
+/// ([`inner_lengths_unfit`]).
+fn parse_bounded(opcode: u8, body: &[u8]) -> Result<Record<'_>, String> {
+    if let Some(why) = inner_lengths_unfit(opcode, body) {
+        return Err(why);
+    }
+    mcap::parse_record(opcode, body).map_err(|e| e.to_string())
+}
+
 /// Decodes one chunk record (`prefix` + `body`) into its records, CRC-checked, every size
 /// within `options.max_record_bytes`. Nothing is handed out from a chunk that fails.
 fn chunk_records(
     prefix: &[u8],
     body: &[u8],
     options: &ReadOptions,
-) -> Result<Vec<Record<'static>>, mcap::McapError> {
+) -> Result<Vec<Record<'static>>, String> {
     let limit = usize::try_from(options.max_record_bytes).unwrap_or(usize::MAX);
     let reader_options = LinearReaderOptions::default()
         .with_skip_start_magic(true)
@@ -534,7 +609,7 @@ fn chunk_records(
     let mut fed = false;
     let mut out = Vec::new();
     while let Some(event) = reader.next_event() {
-        match event? {
+        match event.map_err(|e| e.to_string())? {
             LinearReadEvent::ReadRequest(_) if fed => reader.notify_read(0),
             LinearReadEvent::ReadRequest(_) => {
                 let n = prefix.len() + body.len();
@@ -545,7 +620,7 @@ fn chunk_records(
                 fed = true;
             }
             LinearReadEvent::Record { opcode, data } => {
-                out.push(mcap::parse_record(opcode, data)?.into_owned());
+                out.push(parse_bounded(opcode, data)?.into_owned());
             }
         }
     }
@@ -630,4 +705,58 @@ fn chunk_is_intact(
     let mut body = vec![0u8; len as usize];
     file.read_exact_at(&mut body, at + RECORD_PREFIX)?;
     Ok(chunk_records(&head[..p], &body, options).is_ok())
+}
+
+#[cfg(test)]
+mod inner_length_tests {
+    use super::*;
+
+    fn string(s: &[u8]) -> Vec<u8> {
+        let mut v = u32::try_from(s.len())
+            .expect("short")
+            .to_le_bytes()
+            .to_vec();
+        v.extend_from_slice(s);
+        v
+    }
+
+    #[test]
+    fn a_length_inside_a_record_beyond_its_body_is_refused_before_any_allocation() {
+        // Metadata: name, then a map of one (key, value): well formed.
+        let mut map = string(b"k");
+        map.extend(string(b"v"));
+        let mut ok = string(b"name");
+        ok.extend(string(&map));
+        assert_eq!(inner_lengths_unfit(op::METADATA, &ok), None);
+        assert!(parse_bounded(op::METADATA, &ok).is_ok());
+        // The fuzz finding: a metadata name claiming 4 GiB in a 20-byte record.
+        let mut huge = 0xFFFF_FFF0u32.to_le_bytes().to_vec();
+        huge.extend_from_slice(&[0u8; 16]);
+        let why = inner_lengths_unfit(op::METADATA, &huge).expect("refused");
+        assert!(
+            why.contains("metadata name") && why.contains("4294967280"),
+            "{why}"
+        );
+        assert!(parse_bounded(op::METADATA, &huge).is_err());
+        // A map entry claiming more than the map holds.
+        let mut bad_map = 100u32.to_le_bytes().to_vec();
+        bad_map.extend_from_slice(b"k");
+        let mut m = string(b"name");
+        m.extend(string(&bad_map));
+        assert!(inner_lengths_unfit(op::METADATA, &m).is_some());
+        // Schema: id, name, encoding, then data claiming 1 GiB.
+        let mut schema = 1u16.to_le_bytes().to_vec();
+        schema.extend(string(b"pkg/msg/T"));
+        schema.extend(string(b"ros2msg"));
+        schema.extend(0x4000_0000u32.to_le_bytes());
+        let why = inner_lengths_unfit(op::SCHEMA, &schema).expect("refused");
+        assert!(why.contains("schema data"), "{why}");
+        // Channel: ids, topic claiming more than is left.
+        let mut channel = vec![1, 0, 1, 0];
+        channel.extend(1000u32.to_le_bytes());
+        channel.extend_from_slice(b"/t");
+        assert!(inner_lengths_unfit(op::CHANNEL, &channel).is_some());
+        // Message records have no inner length prefix.
+        assert_eq!(inner_lengths_unfit(op::MESSAGE, &[0u8; 22]), None);
+    }
 }
