@@ -105,14 +105,15 @@ def wildcard_udp_ports(pid: int) -> list[str]:
             if f"pid={pid}," in line and line.split()[3].startswith(("0.0.0.0:", "*:"))]
 
 
-def inject_from_second_host(netns: str, listener_prefix: list[str],
-                            domain: str) -> tuple[int, list[str]]:
-    """A listener on /control/command on this side with LOCALHOST discovery; a talker on the
-    second host (the namespace) that knows this host as a static peer publishes
-    /control/command for 15 s. Returns how many samples the listener received, and the
-    listener's UDP sockets bound to the wildcard address (seen 3 s after its start)."""
+def inject_from_second_host(netns: str, listener_prefix: list[str], domain: str,
+                            listener_range: str = "LOCALHOST") -> tuple[int, list[str]]:
+    """A listener on /control/command on this side with `listener_range` discovery; a
+    talker on the second host (the namespace) that knows this host as a static peer
+    publishes /control/command for 15 s. Returns how many samples the listener received,
+    and the listener's UDP sockets bound to the wildcard address (seen 3 s after its
+    start)."""
     remap = ["--ros-args", "-r", "/risk/merge:=/control/command"]
-    e = dict(os.environ, ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
+    e = dict(os.environ, ROS_DOMAIN_ID=domain, ROS_AUTOMATIC_DISCOVERY_RANGE=listener_range,
              RUST_LOG="warn")
     e.pop("ROS_STATIC_PEERS", None)
     listener = subprocess.Popen(listener_prefix + [demo(), "listen", "--count", "5",
@@ -151,10 +152,14 @@ def test_localhost_range_binds_the_wildcard_but_a_standard_peer_injects_nothing(
 
 def test_a_loopback_only_namespace_is_unreachable(netns: str):
     """The recipe: the suite in a network namespace with only `lo` (`unshare -n` / `ip netns
-    exec`): the same injection from the second host reaches nothing."""
+    exec`). Checked against a listener that the second host *does* reach (SUBNET discovery,
+    no namespace: the injection arrives), the same listener inside the namespace gets
+    nothing."""
     if shutil.which("unshare") is None:
         skip_or_fail("needs unshare (util-linux)")
     domain = str(60 + os.getpid() % 40)
+    reached, _ = inject_from_second_host(netns, [], domain, "SUBNET")
+    assert reached >= 1, "the second host reaches no SUBNET listener: the check below proves nothing"
     prefix = ["unshare", "-n", "sh", "-c", "ip link set lo up && exec \"$0\" \"$@\""]
-    got, _ = inject_from_second_host(netns, prefix, domain)
+    got, _ = inject_from_second_host(netns, prefix, domain, "SUBNET")
     assert got == 0, f"{got} sample(s) from the second host reached the isolated listener"

@@ -13,3 +13,9 @@
 pub mod bicycle;
 pub mod footprint;
 pub mod idm;
+
+/// METHOD.md §8: the AV's lowest acceleration, −4.6 ≤ a_AV ≤ 4 m/s² (m/s²). The default of
+/// the planner's lane-change optimisation bound and of the controller's override clamp.
+pub const AV_ACCEL_MIN_MPS2: f64 = -4.6;
+/// METHOD.md §8: the AV's highest acceleration (m/s²); see [`AV_ACCEL_MIN_MPS2`].
+pub const AV_ACCEL_MAX_MPS2: f64 = 4.0;

@@ -334,26 +334,24 @@ pub fn spin<N: Node>(
             Woke::First(Err(e)) | Woke::Second(Err(e)) => rt.read_error(&e),
             Woke::First(Ok((p, _))) => {
                 let k = stamp_ns(p.stamp());
-                let last = cycles.last().map(|(l, _)| l);
-                if latched_ahead(last, rt.clock_ns(), inputs.max_future_ns) {
+                let clock = rt.clock_ns();
+                if latched_ahead(cycles.last().map(|(l, _)| l), clock, inputs.max_future_ns) {
                     cycles.reset();
                     rt.warn(
                         "jump",
                         "the clock went back behind the last processed stamp: progress reset",
                     );
                 }
-                if let Some(ahead) = too_far_ahead(k, rt.clock_ns(), inputs.max_future_ns) {
+                if let Some(ahead) = too_far_ahead(k, clock, inputs.max_future_ns) {
                     rt.future_input(&primary_topic, ahead);
-                    let why = node.fail_safe(rt, cycles.last());
-                    rt.report(why.as_deref())?;
-                    continue;
-                }
-                match cycles.primary(k, p, Instant::now()) {
-                    Primary::Fresh => {}
-                    Primary::Old => rt.old_input(&primary_topic),
-                    Primary::Repeat(o) => {
-                        rt.counters.repeats += 1;
-                        node.republish(o)?;
+                } else {
+                    match cycles.primary(k, p, Instant::now()) {
+                        Primary::Fresh => {}
+                        Primary::Old => rt.old_input(&primary_topic),
+                        Primary::Repeat(o) => {
+                            rt.counters.repeats += 1;
+                            node.republish(o)?;
+                        }
                     }
                 }
             }
@@ -363,7 +361,7 @@ pub fn spin<N: Node>(
                     let topic = inputs.secondary.map_or("", |b| b.topic()).to_owned();
                     rt.future_input(&topic, ahead);
                 } else if let Some(s) = node.admit_secondary(rt, s) {
-                    cycles.secondary(stamp_ns(s.stamp()), s);
+                    cycles.secondary(k, s);
                 }
             }
         }

@@ -3,7 +3,10 @@
 
 use std::time::{Duration, Instant};
 
+use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_ros::{Check, Clock, Diagnostics, NodeHandle, RosError, RosTime, Throttle};
+
+use crate::params::ClockMode;
 
 /// Input counters reported on `/diagnostics`.
 #[derive(Debug, Clone, Copy, Default)]
@@ -47,6 +50,17 @@ impl Runtime {
             target: node.name().to_owned(),
             last_cycle: None,
         })
+    }
+
+    /// The time a cycle of stamp `stamp` judges its inputs at: in real time the node's
+    /// clock now (a late input is old however it is stamped); in lockstep the stamp itself,
+    /// which is the node's time for that cycle (sim_bridge advances only once every output
+    /// of the step is in), so the in-process runner and a lockstep run decide alike.
+    pub fn judge_at(&self, mode: ClockMode, stamp: &Time) -> Time {
+        match mode {
+            ClockMode::Lockstep => stamp.clone(),
+            ClockMode::Realtime => riskmerge_ros::clock::to_msg_time(self.clock.now()),
+        }
     }
 
     /// The node clock now (ns), `None` while a simulated clock has received no `/clock`.
@@ -115,6 +129,7 @@ impl Runtime {
     /// `/diagnostics` when due.
     pub fn report(&mut self, fail_safe: Option<&str>) -> Result<(), RosError> {
         let c = self.counters;
+        let clock_held_back = self.clock.sim().map_or(0, |s| s.held_back());
         let check = match fail_safe {
             Some(why) => Check::error("inputs", why.to_owned()),
             None if c.rejected + c.malformed > 0 => Check::warn("inputs", "some inputs rejected"),
@@ -127,6 +142,7 @@ impl Runtime {
                 .with("old", c.old)
                 .with("rejected", c.rejected)
                 .with("future", c.future)
+                .with("clock_held_back", clock_held_back)
                 .with("malformed", c.malformed)
                 .with("fail_safe_cycles", c.fail_safe),
         );

@@ -218,8 +218,8 @@ pub struct PlannerLimits {
 impl Default for PlannerLimits {
     fn default() -> Self {
         PlannerLimits {
-            accel_min_mps2: -4.6,
-            accel_max_mps2: 4.0,
+            accel_min_mps2: riskmerge_dynamics::AV_ACCEL_MIN_MPS2,
+            accel_max_mps2: riskmerge_dynamics::AV_ACCEL_MAX_MPS2,
         }
     }
 }

@@ -207,11 +207,16 @@ impl ControllerStage {
     /// The last-resort command: straight wheels, braking at `fail_safe.safe_decel_mps2`,
     /// stamped `header`.
     pub fn hold(&self, header: Header) -> AckermannDriveStamped {
+        Self::braking(header, self.safe_decel_mps2)
+    }
+
+    /// Straight wheels, braking at `decel_mps2`, stamped `header`.
+    fn braking(header: Header, decel_mps2: f64) -> AckermannDriveStamped {
         let mut c = AckermannDriveStamped {
             header,
             ..AckermannDriveStamped::default()
         };
-        c.drive.acceleration = -self.safe_decel_mps2 as f32;
+        c.drive.acceleration = -decel_mps2 as f32;
         c
     }
 
@@ -256,10 +261,8 @@ impl ControllerStage {
         let age_ns = nanos(now) - nanos(&s.header.stamp);
         if age_ns > self.surroundings_timeout_ns {
             // Real time, a late perception: steering on it would chase where the AV was.
-            let mut command = self.hold(s.header.clone());
-            command.drive.acceleration = -self.stale_decel_mps2 as f32;
             return ControlStep {
-                command,
+                command: Self::braking(s.header.clone(), self.stale_decel_mps2),
                 planner_silent,
                 fallback: Some(Fallback::StaleSurroundings {
                     age_s: age_ns as f64 / NANOS_PER_S,

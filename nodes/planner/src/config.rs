@@ -228,7 +228,7 @@ impl Default for PlannerConfig {
                         lag_m: 35.0,
                     },
                 },
-                risk_threshold: 0.5,
+                risk_threshold: riskmerge_risk_assessment::config::MERGE_THRESHOLD,
                 feasibility: FeasibilityConfig {
                     enabled: true,
                     max_decel_mps2: 4.6,
@@ -251,8 +251,8 @@ impl Default for PlannerConfig {
                 },
                 problem: ProblemParams {
                     d_min_m: 2.0,
-                    accel_min_mps2: -4.6,
-                    accel_max_mps2: 4.0,
+                    accel_min_mps2: riskmerge_dynamics::AV_ACCEL_MIN_MPS2,
+                    accel_max_mps2: riskmerge_dynamics::AV_ACCEL_MAX_MPS2,
                     gap_horizon_s: 3.0,
                     maneuver_horizon_s: 1.5,
                     free_flow_speed_mps: 29.166666666666668,

@@ -21,6 +21,10 @@ use crate::prior::{MergeLagModel, MergeLeadModel};
 /// there).
 pub const DEFAULTS_NAME: &str = "<defaults of risk_assessment>";
 
+/// The merge risk threshold of METHOD.md §4 (0.5): the default of this node's
+/// `merge.threshold` and of the planner's `merge.risk_threshold`, which must agree.
+pub const MERGE_THRESHOLD: f64 = 0.5;
+
 /// Every parameter of the risk models.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -200,7 +204,7 @@ impl Default for RiskConfig {
         use crate::distribution::GapDistribution::{Gamma, Uniform, Weibull};
         RiskConfig {
             merge: MergeConfig {
-                threshold: 0.5,
+                threshold: MERGE_THRESHOLD,
                 tau: 2.0,
                 lead: MergeLeadModel {
                     intercept: 1.349326,

@@ -64,10 +64,7 @@ impl Node for ControllerNode {
         // non-finite command). The planner state's age is judged at the node's clock in
         // real time (a late state is stale however it is stamped); in lockstep the cycle's
         // stamp is the node's time (sim_bridge advances only once this step is answered).
-        let now = match self.clock_mode {
-            ClockMode::Lockstep => s.header.stamp.clone(),
-            ClockMode::Realtime => riskmerge_ros::clock::to_msg_time(rt.clock.now()),
-        };
+        let now = rt.judge_at(self.clock_mode, &s.header.stamp);
         let out = self.stage.step(&s, p.as_ref(), &now);
         self.planner_silent = out.planner_silent;
         self.stale = match &out.fallback {

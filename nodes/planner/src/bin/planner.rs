@@ -125,10 +125,7 @@ impl Node for PlannerNode {
         // Freshness is judged at the node's clock in real time, never by the input's own
         // stamp (a late `Surroundings` is stale however it is stamped); in lockstep the
         // cycle's stamp is the node's time (sim_bridge advances only once it is answered).
-        let now = match self.clock_mode {
-            ClockMode::Lockstep => s.header.stamp.clone(),
-            ClockMode::Realtime => riskmerge_ros::clock::to_msg_time(rt.clock.now()),
-        };
+        let now = rt.judge_at(self.clock_mode, &s.header.stamp);
         let o = self.stage.step(Some(&s), risk.as_ref(), &now);
         if let Some(e) = &o.rejected {
             rt.counters.rejected += 1;
