@@ -129,7 +129,6 @@ impl Runtime {
     /// `/diagnostics` when due.
     pub fn report(&mut self, fail_safe: Option<&str>) -> Result<(), RosError> {
         let c = self.counters;
-        let clock_held_back = self.clock.sim().map_or(0, |s| s.held_back());
         let check = match fail_safe {
             Some(why) => Check::error("inputs", why.to_owned()),
             None if c.rejected + c.malformed > 0 => Check::warn("inputs", "some inputs rejected"),
@@ -142,7 +141,6 @@ impl Runtime {
                 .with("old", c.old)
                 .with("rejected", c.rejected)
                 .with("future", c.future)
-                .with("clock_held_back", clock_held_back)
                 .with("malformed", c.malformed)
                 .with("fail_safe_cycles", c.fail_safe),
         );

@@ -168,15 +168,6 @@ impl SimClock {
         state.guard = JumpGuard::new(Some(max_jump_ns));
     }
 
-    /// `/clock` samples held back as far-future spikes so far.
-    pub fn held_back(&self) -> u64 {
-        self.state
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .guard
-            .held_back()
-    }
-
     fn record(&self, state: &mut SimState, t: RosTime) {
         self.received.fetch_add(1, Ordering::Relaxed);
         if !state.guard.admit(state.latest, t) {
