@@ -540,6 +540,13 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
     clocks: list[tuple[int, Any]] = []
 
     def feed(ctx: dict[str, Any]) -> None:
+        try:
+            send_for_3_s()
+        except BaseException as e:  # reported by the test (a thread's exception is lost)
+            ctx["marks"]["hostile_error"] = repr(e)
+        ctx["marks"]["hostile_end"] = time.time_ns()
+
+    def send_for_3_s() -> None:
         t_end = time.monotonic() + 3.0
         while time.monotonic() < t_end:
             if clocks:
@@ -549,7 +556,6 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
                                 lead=side(0), lag=side(1), threshold=1.0, safe_to_merge=True,
                                 risk_status=False, cycle=0))
             time.sleep(0.02)
-        ctx["marks"]["hostile_end"] = time.time_ns()
 
     def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
         if topic == "clock":
@@ -559,7 +565,8 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
             threading.Thread(target=feed, args=(ctx,), daemon=True).start()
 
     r = run_suite(tmp_path, hooks=[hook])
-    assert hostile.sent > 50, hostile.sent
+    assert "hostile_start" in r.marks, "the planner was never seen in State 2"
+    assert hostile.sent > 50, (hostile.sent, r.marks.get("hostile_error"))
     assert_safe_end(r)
     begin = r.marks["hostile_start"]
     raised, cleared = assert_raised_and_cleared(r, "planner: inputs",
