@@ -18,7 +18,9 @@
   per-step messages, the summary's events) and every DDS writer's samples are there from
   sequence number 1 with no gap; the recorded Surroundings played (`bag play --clock`) into a
   fresh `risk_assessment` give byte-identical MergeRisk, and `bag rerisk` finds no
-  difference; a real-time 50 Hz run and a raw-sensor run are recorded with nothing lost.
+  difference; a real-time 50 Hz run and a raw-sensor run are recorded with nothing lost;
+  so is a real-time sensors-mode run beside a second publisher adding at least the suite's
+  own message rate, on a machine loaded with two busy processes per core.
 - bags/samples/: each sample bag is <= 2 MB, complete, described by its README, and the risk
   model still reproduces its posteriors (`bag rerisk`).
 
@@ -32,6 +34,7 @@ import json
 import os
 import re
 import signal
+import sys
 import subprocess
 import time
 from collections import Counter
@@ -731,3 +734,58 @@ def test_sample_bag_is_small_complete_and_rerisk_clean(name: str) -> None:
     assert result['differing'] == 0 and result['unmatched'] == 0, (
         f'the risk model no longer reproduces {name}: {r.stdout[-3000:]}; if intended, {regen}')
     assert result['compared'] == counts['/risk/merge']
+
+
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of process `pid` so far (Linux /proc)."""
+    fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+def test_recording_loses_nothing_at_twice_the_rate_on_a_loaded_machine(tmp_path: Path) -> None:
+    """A real-time sensors-mode run recorded while a second publisher (`riskmerge_ros_demo
+    talk` every 1 ms on /flood/*, reliable writers deep enough for a stalled reader) adds at
+    least as many messages per second as the suite itself publishes, and two busy processes per
+    core load the machine: every DDS writer's samples are in the bag with no gap in its
+    sequence numbers, and the suite's per-step topics hold every step."""
+    offset = 7  # a domain no other test of this module uses
+    env = suite_env(offset)
+    spinners = [subprocess.Popen([sys.executable, '-c', 'while True: pass'])
+                for _ in range(2 * (os.cpu_count() or 1))]
+    flood_env = env | {'RUST_LOG': 'warn'}  # no log line (and /rosout message) per cycle
+    flood = subprocess.Popen(
+        [binary('riskmerge_ros_demo'), 'talk', '--period-ms', '1', '--depth', '5000',
+         '--ros-args', '-r', '/clock:=/flood/clock', '-r', '/risk/merge:=/flood/risk/merge',
+         '-r', '/diagnostics:=/flood/diagnostics'],
+        env=flood_env, stdout=subprocess.DEVNULL,
+        stderr=(tmp_path / 'flood.log').open('w'))
+    try:
+        t0 = time.monotonic()
+        r = run_recorded_merge(tmp_path, 'load', 'directory', 'realtime', offset,
+                               ('--perception', 'sensors'))
+        wall = time.monotonic() - t0
+        busy = sum(cpu_seconds(p.pid) for p in spinners)
+    finally:
+        for p in spinners:
+            p.kill()
+        flood.send_signal(signal.SIGINT)
+        try:
+            flood.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            flood.kill()
+    s, report = r['summary'], r['report']
+    # The machine was loaded: the spinners took most of both cores' time beside the run.
+    assert busy >= 0.5 * wall * (os.cpu_count() or 1), (busy, wall)
+    # Nothing lost: every writer of every topic from its first recorded sample on, no gap;
+    # the suite's per-step topics hold every step.
+    for topic, spans in report['writers'].items():
+        for w in spans:
+            assert w['gaps'] == 0 and w['received'] == w['last'] - w['first'] + 1, (topic, w)
+    assert_nothing_lost(report, s)
+    # The rate was at least twice the suite's: the flood's topics carried as many messages
+    # per second of the run as all the suite's topics together.
+    counts = report['counts']
+    flood_n = sum(n for t, n in counts.items() if t.startswith('/flood/'))
+    suite_n = sum(n for t, n in counts.items() if not t.startswith('/flood/'))
+    assert counts.get('/flood/risk/merge', 0) > 0, counts
+    assert flood_n >= suite_n, (flood_n, suite_n, counts)

@@ -10,7 +10,10 @@ time at 50 Hz, recorded to MCAP, while a fault is injected for real:
   planner holds every `/risk/merge` for 0.5 s, for 4 s;
 - the recorder is killed (SIGKILL) mid-run and respawned;
 - perception is killed in State 2 and respawned 3 s later (the controller holds straight
-  wheels and brakes while no surroundings come).
+  wheels and brakes while no surroundings come);
+- the surroundings are delayed 0.5 s, `/clock` stops for 3 s, a hostile `/risk/merge` says
+  threshold 1.0, one Surroundings and one `/clock` come stamped 1000 s ahead (issue 17: see
+  the section below, whose oracle is this participant's own receipt times).
 
 Each test asserts, from what a Cyclone DDS participant saw on the wire (independent of the
 nodes' own code):
@@ -638,3 +641,41 @@ def test_one_far_future_clock(tmp_path: Path) -> None:
     for topic in ("perception/surroundings", "risk/merge", "planner/state", "control/command"):
         far = [m for _, m in r.seen.of(topic) if m.header.stamp.sec > WARM_UP_S + 600]
         assert not far, (topic, far[:1])
+
+
+def test_clock_stopped_for_3_s(tmp_path: Path) -> None:
+    """sim_bridge's /clock goes through a fault_injector that drops every /clock sample of
+    sim time [23 s, 26 s) (the window judged by the relayed time): for 3 s of real time no
+    node's clock moves while sim_bridge runs on. The nodes must not act on inputs their
+    clock cannot place: no maneuver starts during the stop or on data from it, the planner
+    raises its inputs ERROR and clears it once the clock is back, and the run ends safe."""
+    start, end = WARM_UP_S + 3.0, WARM_UP_S + 6.0
+    r = run_suite(tmp_path, "--node-args", "sim_bridge", "-r /clock:=/faults/clock",
+                  *freeze_or_delay("/clock", "rosgraph_msgs/msg/Clock", "drop", start, end,
+                                   drop_probability=1.0, window_clock="input",
+                                   use_sim_time="false"))
+    assert_safe_end(r)
+    # The fault was real, as this participant saw it: one gap of about 3 s in the /clock
+    # receipts, the sim time jumping by as much across it.
+    got = sorted(r.seen.received("clock"), key=lambda x: x[0])
+    gaps = [(got[i][0], got[i + 1][0], sec(got[i][1].clock), sec(got[i + 1][1].clock))
+            for i in range(len(got) - 1) if got[i + 1][0] - got[i][0] > 1_000_000_000]
+    assert len(gaps) == 1, [(b - a) / 1e9 for a, b, _, _ in gaps]
+    stop_ns, resume_ns, before, after = gaps[0]
+    assert 2.7 <= (resume_ns - stop_ns) / 1e9 <= 3.5 and after - before >= 2.9, gaps
+    # No maneuver starts while the clock stood still (received from the stop to a freshness
+    # bound after it resumed), nor on data that was late when it started.
+    starts = [t for t, e in r.seen.received("planner/events")
+              if e.event == EV["EVENT_MANEUVER_START"]]
+    during = [t for t in starts
+              if stop_ns < t <= resume_ns + int((FRESH_S + SLACK_S) * 1e9)]
+    assert not during, [(t - stop_ns) / 1e9 for t in during]
+    assert_no_maneuver_on_late_data(r)
+    # The planner saw its inputs go unjudgeable within a second of the stop, and recovered.
+    raised, cleared = assert_raised_and_cleared(r, "planner: inputs", "", stop_ns)
+    assert raised - stop_ns <= 1_000_000_000, (raised - stop_ns) / 1e9
+    # Why: inputs stamped ahead of the stopped clock, or none accepted for too long.
+    why = [s.message for t, s in statuses(r, "planner: inputs") if t == raised]
+    assert any("in the future" in m or "none for" in m for m in why), why
+    assert cleared > resume_ns, "cleared before the clock was back"
+    assert_bag_valid(r.bags[0])

@@ -27,6 +27,21 @@ pub struct Counters {
     pub future: u64,
 }
 
+/// How long (monotonic) the `inputs` check stays WARN after an input was rejected or could
+/// not be decoded: the level says what is happening now, the counters what happened so far.
+pub const REJECTED_WARN_HOLD: Duration = Duration::from_secs(2);
+
+/// Whether a WARN for bad inputs is due: `bad` is the running count of rejected and
+/// malformed inputs, `state` (count at the last change, when it changed) is updated here.
+fn bad_inputs_recently(bad: u64, state: &mut (u64, Option<Instant>), now: Instant) -> bool {
+    if bad > state.0 {
+        *state = (bad, Some(now));
+    }
+    state
+        .1
+        .is_some_and(|t| now.saturating_duration_since(t) < REJECTED_WARN_HOLD)
+}
+
 /// Clock, diagnostics and warnings of one node.
 pub struct Runtime {
     /// The node clock (`use_sim_time`).
@@ -37,6 +52,8 @@ pub struct Runtime {
     pub counters: Counters,
     target: String,
     last_cycle: Option<Instant>,
+    /// Rejected + malformed inputs counted at the last change, and when it changed.
+    bad_inputs: (u64, Option<Instant>),
 }
 
 impl Runtime {
@@ -49,6 +66,7 @@ impl Runtime {
             counters: Counters::default(),
             target: node.name().to_owned(),
             last_cycle: None,
+            bad_inputs: (0, None),
         })
     }
 
@@ -129,9 +147,20 @@ impl Runtime {
     /// `/diagnostics` when due.
     pub fn report(&mut self, fail_safe: Option<&str>) -> Result<(), RosError> {
         let c = self.counters;
+        let recent = bad_inputs_recently(
+            c.rejected + c.malformed,
+            &mut self.bad_inputs,
+            Instant::now(),
+        );
         let check = match fail_safe {
             Some(why) => Check::error("inputs", why.to_owned()),
-            None if c.rejected + c.malformed > 0 => Check::warn("inputs", "some inputs rejected"),
+            None if recent => Check::warn(
+                "inputs",
+                format!(
+                    "inputs rejected in the last {} s",
+                    REJECTED_WARN_HOLD.as_secs()
+                ),
+            ),
             None => Check::ok("inputs", "ok"),
         };
         self.diagnostics.update(
@@ -153,5 +182,32 @@ impl Runtime {
     pub fn flush(&mut self) -> Result<(), RosError> {
         let now: RosTime = self.clock.now();
         self.diagnostics.publish_now(now)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bad_inputs_warning_lasts_the_hold_after_the_last_one() {
+        let t0 = Instant::now();
+        let mut state = (0, None);
+        assert!(!bad_inputs_recently(0, &mut state, t0), "nothing bad yet");
+        assert!(bad_inputs_recently(3, &mut state, t0));
+        let almost = t0 + REJECTED_WARN_HOLD - Duration::from_millis(1);
+        assert!(bad_inputs_recently(3, &mut state, almost));
+        assert!(
+            !bad_inputs_recently(3, &mut state, t0 + REJECTED_WARN_HOLD),
+            "cleared"
+        );
+        // A new rejection starts the hold again.
+        let later = t0 + 3 * REJECTED_WARN_HOLD;
+        assert!(bad_inputs_recently(4, &mut state, later));
+        assert!(!bad_inputs_recently(
+            4,
+            &mut state,
+            later + REJECTED_WARN_HOLD
+        ));
     }
 }

@@ -68,6 +68,13 @@ impl ClockPublisher {
         })
     }
 
+    /// A `/clock` writer with another QoS (e.g. a deeper history for a load test).
+    pub fn with_qos(node: &mut NodeHandle, qos: QosProfile) -> Result<Self, RosError> {
+        Ok(Self {
+            publisher: node.publisher(CLOCK_TOPIC, qos)?,
+        })
+    }
+
     /// Publishes the simulation time `t`.
     pub fn publish(&self, t: RosTime) -> Result<(), RosError> {
         self.publisher.publish(ClockMsg {

@@ -16,6 +16,11 @@
 //!   overtake them). At most [`MAX_HELD`] samples are held; beyond that the oldest is
 //!   discarded and counted;
 //! - `pass`: no fault (a plain relay).
+//!
+//! The window is judged by the node clock, or, with `window_clock: input` (only for a relay
+//! of `rosgraph_msgs/msg/Clock`), by the time each relayed `/clock` sample carries
+//! ([`clock_ns_of`]): the relay then *is* the suite's `/clock` (sim_bridge's remapped to
+//! `input_topic`), and `drop` with probability 1 stops the clock for the window.
 
 use std::collections::VecDeque;
 
@@ -61,6 +66,42 @@ impl FaultMode {
     }
 }
 
+/// Which clock the fault window is judged by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WindowClock {
+    /// The node clock (`use_sim_time`).
+    #[default]
+    Node,
+    /// The time carried by the relayed `rosgraph_msgs/msg/Clock` samples.
+    Input,
+}
+
+/// The type whose samples can carry the window's clock ([`WindowClock::Input`]).
+pub const CLOCK_TYPE: &str = "rosgraph_msgs/msg/Clock";
+
+/// The time (ns) of a raw `rosgraph_msgs/msg/Clock` sample (encapsulation header, then
+/// `int32 sec`, `uint32 nanosec` in the header's byte order); `None` when the sample is too
+/// short, of an unknown encapsulation, or its nanoseconds are not below 10⁹.
+pub fn clock_ns_of(raw: &[u8]) -> Option<i64> {
+    let (head, body) = (raw.get(..4)?, raw.get(4..12)?);
+    let word = |b: &[u8]| -> [u8; 4] { [b[0], b[1], b[2], b[3]] };
+    let (sec, nanosec) = match head[..2] {
+        // CDR_LE / PL_CDR_LE
+        [0, 1] | [0, 3] => (
+            i32::from_le_bytes(word(&body[..4])),
+            u32::from_le_bytes(word(&body[4..])),
+        ),
+        // CDR_BE / PL_CDR_BE
+        [0, 0] | [0, 2] => (
+            i32::from_be_bytes(word(&body[..4])),
+            u32::from_be_bytes(word(&body[4..])),
+        ),
+        _ => return None,
+    };
+    (nanosec < 1_000_000_000).then(|| i64::from(sec) * 1_000_000_000 + i64::from(nanosec))
+}
+
 fn forever() -> f64 {
     f64::INFINITY
 }
@@ -94,6 +135,9 @@ pub struct FaultConfig {
     /// `drop`: seed of the drop draws.
     #[serde(default)]
     pub seed: u64,
+    /// `node` or `input`: the clock the window is judged by ([`WindowClock`]).
+    #[serde(default)]
+    pub window_clock: WindowClock,
 }
 
 impl FaultConfig {
@@ -110,6 +154,7 @@ impl FaultConfig {
             drop_probability: 0.0,
             delay_s: 0.0,
             seed: 0,
+            window_clock: WindowClock::Node,
         }
     }
 
@@ -146,6 +191,12 @@ impl NodeConfig for FaultConfig {
             &self.msg_type,
             riskmerge_msgs::find_type(&self.msg_type).is_some(),
             "a message type `pkg/msg/Type` of riskmerge_msgs",
+        );
+        c.rule(
+            "window_clock",
+            "input",
+            self.window_clock == WindowClock::Node || self.msg_type == CLOCK_TYPE,
+            &format!("`node` unless type is {CLOCK_TYPE}"),
         );
         c.range("start_s", self.start_s, Range::non_negative());
         c.rule(
@@ -336,6 +387,38 @@ mod tests {
         let mut v = vec![0, 1, 0, 0];
         v.extend_from_slice(&i.to_le_bytes());
         v
+    }
+
+    #[test]
+    fn a_clock_sample_reads_as_its_time_in_either_byte_order() {
+        // 12.5 s: sec 12 = 0x0000000c, nanosec 500000000 = 0x1dcd6500.
+        let le = [0, 1, 0, 0, 0x0c, 0, 0, 0, 0x00, 0x65, 0xcd, 0x1d];
+        let be = [0, 0, 0, 0, 0, 0, 0, 0x0c, 0x1d, 0xcd, 0x65, 0x00];
+        assert_eq!(clock_ns_of(&le), Some(12_500_000_000));
+        assert_eq!(clock_ns_of(&be), Some(12_500_000_000));
+        // Negative seconds are times before the epoch, not huge ones.
+        let neg = [0, 1, 0, 0, 0xff, 0xff, 0xff, 0xff, 0, 0, 0, 0];
+        assert_eq!(clock_ns_of(&neg), Some(-1_000_000_000));
+        assert_eq!(clock_ns_of(&le[..11]), None, "short");
+        let mut bad = le;
+        bad[1] = 9;
+        assert_eq!(clock_ns_of(&bad), None, "unknown encapsulation");
+        let over = [0, 1, 0, 0, 0, 0, 0, 0, 0x00, 0xca, 0x9a, 0x3b]; // 10^9 ns
+        assert_eq!(clock_ns_of(&over), None, "nanosec out of range");
+    }
+
+    #[test]
+    fn the_input_clock_is_only_for_a_clock_relay() {
+        let mut c = cfg(FaultMode::Drop, 1.0, 2.0);
+        c.window_clock = WindowClock::Input;
+        let mut k = Checker::new();
+        c.validate(&mut k);
+        let keys: Vec<_> = k.violations().iter().map(|v| v.key.as_str()).collect();
+        assert_eq!(keys, ["window_clock"], "a NavSatFix carries no clock");
+        c.msg_type = CLOCK_TYPE.to_owned();
+        let mut k = Checker::new();
+        c.validate(&mut k);
+        assert!(k.violations().is_empty(), "{:?}", k.violations());
     }
 
     #[test]

@@ -7,7 +7,9 @@
 //!
 //! Parameters (node `fault_injector`): `input_topic`, `output_topic`, `type`
 //! (`pkg/msg/Type`), `mode` (`pass` | `drop` | `freeze` | `delay`), `start_s`, `end_s`,
-//! `drop_probability`, `delay_s`, `seed`; `use_sim_time` defaults to true (`/clock`). Both
+//! `drop_probability`, `delay_s`, `seed`, `window_clock` (`node` | `input`: a relay of
+//! `/clock` itself judges its window by the relayed time); `use_sim_time` defaults to true
+//! (`/clock`). Both
 //! sides are reliable, keep last [`topics::PIPELINE_DEPTH`] (`topics::pipeline()`).
 //!
 //! The input is polled every 2 ms (the clock too), so held samples leave within about 2 ms
@@ -22,7 +24,7 @@ use riskmerge_node::{NodeError, exit_with};
 use riskmerge_ros::{Check, Clock, Diagnostics, NodeSetup, RawPublisher, Throttle, setup_node};
 use riskmerge_suite::faults::{
     DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME, FaultConfig, FaultCounters, FaultMode, FaultRelay,
-    Phase,
+    Phase, WindowClock, clock_ns_of,
 };
 
 /// Poll period of the input and the clock.
@@ -117,9 +119,15 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         if clock.is_sim() { "/clock" } else { "system" },
     );
     let mut phase = Phase::Before;
+    // With `window_clock: input`, the newest relayed /clock time (none before the first).
+    let mut input_ns: Option<i64> = None;
+    let window_now = |input_ns: Option<i64>, node_ns: i64| match cfg.window_clock {
+        WindowClock::Node => node_ns,
+        WindowClock::Input => input_ns.unwrap_or(i64::MIN),
+    };
     while !ns.shutdown.is_requested() {
         let now = clock.now();
-        let now_ns = now.nanos();
+        let now_ns = window_now(input_ns, now.nanos());
         let p = relay.phase(now_ns);
         if cfg.mode != FaultMode::Pass && p != phase {
             if phase == Phase::Before {
@@ -143,7 +151,17 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
             match input.take() {
                 Ok(Some((raw, _))) => {
                     read += 1;
-                    out.send(relay.on_input(now_ns, raw.0));
+                    if cfg.window_clock == WindowClock::Input {
+                        match clock_ns_of(&raw.0) {
+                            Some(t) => input_ns = Some(t),
+                            None => {
+                                out.errors.malformed += 1;
+                                out.warn("read", "a /clock sample that carries no valid time");
+                                continue;
+                            }
+                        }
+                    }
+                    out.send(relay.on_input(window_now(input_ns, now.nanos()), raw.0));
                 }
                 Ok(None) => break,
                 Err(e) => {
@@ -153,6 +171,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
                 }
             }
         }
+        let now_ns = window_now(input_ns, now.nanos());
         out.send(relay.on_tick(now_ns));
         let active = relay.fault_active(now_ns);
         diagnostics.update(check(&cfg, active, phase, relay.counters(), out.errors));
@@ -162,7 +181,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         }
     }
     let now = clock.now();
-    let active = relay.fault_active(now.nanos());
+    let active = relay.fault_active(window_now(input_ns, now.nanos()));
     diagnostics.update(check(&cfg, active, phase, relay.counters(), out.errors));
     diagnostics.publish_now(now)?;
     let c = relay.counters();

@@ -1,9 +1,12 @@
 //! DDS demo for the interoperability test (tests/python/test_dds_interop.py).
 //!
-//! `riskmerge_ros_demo talk [--count N] [--period-ms MS] [--ros-args ...]` runs node
-//! `demo_talker`, which every cycle `k` publishes `/clock` (1000 s + k * 0.1 s), `/risk/merge`
-//! ([`merge_risk`]`(k)`), `/diagnostics` (check `heartbeat`) and logs `demo_talker cycle k`
-//! to stderr and `/rosout`. `--count 0` (default) runs until SIGINT/SIGTERM.
+//! `riskmerge_ros_demo talk [--count N] [--period-ms MS] [--depth D] [--ros-args ...]` runs
+//! node `demo_talker`, which every cycle `k` publishes `/clock` (1000 s + k * 0.1 s),
+//! `/risk/merge` ([`merge_risk`]`(k)`), `/diagnostics` (check `heartbeat`) and logs
+//! `demo_talker cycle k` to stderr and `/rosout`. `--count 0` (default) runs until
+//! SIGINT/SIGTERM. `--depth D` gives `/clock` and `/risk/merge` reliable writers of history
+//! depth D (default: the suite's `/clock` and state QoS), for a load test whose publisher must
+//! not overwrite what a stalled reader has not yet acknowledged.
 //!
 //! `riskmerge_ros_demo listen [--count N] [--timeout-s S] [--ros-args ...]` runs node
 //! `demo_listener`, which prints every `/risk/merge` sample as one JSON line on stdout
@@ -98,6 +101,7 @@ struct Opts {
     count: u64,
     period: Duration,
     timeout: Duration,
+    depth: Option<usize>,
 }
 
 /// Options after the mode word.
@@ -107,6 +111,7 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
         count: 0,
         period: Duration::from_millis(100),
         timeout: Duration::from_secs(30),
+        depth: None,
     };
     while let Some(flag) = it.next() {
         let mut value = |name: &str| -> Result<u64, String> {
@@ -118,6 +123,13 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
             "--count" => opts.count = value("--count")?,
             "--period-ms" => opts.period = Duration::from_millis(value("--period-ms")?.max(1)),
             "--timeout-s" => opts.timeout = Duration::from_secs(value("--timeout-s")?),
+            "--depth" => {
+                let d = value("--depth")?;
+                if !(1..=100_000).contains(&d) {
+                    return Err(format!("--depth: {d} is not in 1..=100000"));
+                }
+                opts.depth = usize::try_from(d).ok();
+            }
             other => return Err(format!("unknown option {other}")),
         }
     }
@@ -125,8 +137,16 @@ fn parse_opts(args: &[String]) -> Result<Opts, String> {
 }
 
 fn talk(node: &mut NodeHandle, opts: &Opts, shutdown: &Shutdown) -> Result<(), RosError> {
-    let clock = ClockPublisher::new(node)?;
-    let risk = node.publisher::<MergeRisk>("/risk/merge", qos::state())?;
+    let (clock, risk) = match opts.depth {
+        Some(d) => (
+            ClockPublisher::with_qos(node, qos::reliable(d))?,
+            node.publisher::<MergeRisk>("/risk/merge", qos::reliable(d))?,
+        ),
+        None => (
+            ClockPublisher::new(node)?,
+            node.publisher::<MergeRisk>("/risk/merge", qos::state())?,
+        ),
+    };
     let mut diag =
         Diagnostics::new(node)?.with_rates(Duration::from_millis(500), Duration::from_millis(100));
     log::info!(
