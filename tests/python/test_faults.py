@@ -10,7 +10,8 @@ time at 50 Hz, recorded to MCAP, while a fault is injected for real:
   planner holds every `/risk/merge` for 0.5 s, for 4 s;
 - the recorder is killed (SIGKILL) mid-run and respawned;
 - perception is killed in State 2 and respawned 3 s later (the controller holds straight
-  wheels and brakes while no surroundings come);
+  wheels and brakes while no surroundings come); so is the planner (the controller holds
+  the lane, braking, judging the planner's silence by its own clock);
 - the surroundings are delayed 0.5 s, `/clock` stops for 3 s, a hostile `/risk/merge` says
   threshold 1.0, one Surroundings and one `/clock` come stamped 1000 s ahead (issue 17: see
   the section below, whose oracle is this participant's own receipt times).
@@ -423,6 +424,31 @@ def test_perception_killed_in_state_2_and_respawned(tmp_path: Path) -> None:
     assert_bag_valid(r.bags[0])
 
 
+def test_planner_killed_in_state_2_and_respawned(tmp_path: Path) -> None:
+    """The planner SIGKILLed in State 2 and respawned 3 s later: the controller judges the
+    planner's silence by its own clock and holds the lane braking at its safe deceleration
+    (or harder) until the new planner's first state, then follows it again."""
+    r = run_suite(tmp_path, "--respawn", "--respawn-delay", "3",
+                  hooks=[kill_once("planner", in_state_2)])
+    assert "kill_planner" in r.marks, "the planner never entered State 2"
+    assert "respawned: planner 1" in r.out, r.out
+    assert_safe_end(r)
+    kill = r.marks["kill_planner"]
+    raised, cleared = assert_raised_and_cleared(r, "controller: inputs", "planner silent", kill)
+    # Raised by the controller's clock: within about a second of the kill as received here
+    # (0.1 s timeout, 1 Hz diagnostics), not only once a new planner state shows the gap.
+    assert raised - kill <= 1_500_000_000, (raised - kill) / 1e9
+    back = min(t for t, _ in r.seen.received("planner/state") if t > kill + 1_000_000_000)
+    assert cleared >= back - 100_000_000, "cleared before the planner was back"
+    outage = [c for t, c in r.seen.received("control/command")
+              if kill + 300_000_000 < t < back - 100_000_000]
+    assert len(outage) > 50, len(outage)
+    for c in outage:
+        assert c.drive.acceleration <= -SAFE_DECEL + 1e-6, c.drive
+    assert_no_maneuver_on_late_data(r)
+    assert_bag_valid(r.bags[0])
+
+
 # ---------------------------------------------------------------------------------------------
 # Late, far-future and hostile inputs (issue 17): the oracle judges lateness by this
 # participant's own receipt times, never by the stamps the nodes judge by.
@@ -678,4 +704,7 @@ def test_clock_stopped_for_3_s(tmp_path: Path) -> None:
     why = [s.message for t, s in statuses(r, "planner: inputs") if t == raised]
     assert any("in the future" in m or "none for" in m for m in why), why
     assert cleared > resume_ns, "cleared before the clock was back"
+    # sim_bridge (whose time ran on) held the AV in lane once the commands, stamped by the
+    # stopped clocks, were older than its command_timeout_s (1 s): about 2 s of 50 Hz steps.
+    assert r.summary["held_steps"] >= 25, r.summary["held_steps"]
     assert_bag_valid(r.bags[0])
