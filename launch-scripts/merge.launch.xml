@@ -1,46 +1,108 @@
 <?xml version="1.0"?>
 <!--
-  One freeway merge with the riskmerge node suite, for users with ROS 2 (`ros2 launch`):
+  One freeway merge with the riskmerge node suite: the launch twin of merge.sh. It starts the
+  same nodes (sim_bridge, risk_assessment, planner, controller, perception with
+  perception:=sensors, the recorder, fault injectors), takes the same options as launch
+  arguments, ends the whole launch when sim_bridge ends and prints the same summary
+  (summary: {...}, bag: ..., logs: DIR). It does not build: build the binaries first (cargo
+  build, workspace, bins).
 
-    ros2 launch launch-scripts/merge.launch.xml bin_dir:=$PWD/target/debug root:=$PWD \
+  With ROS 2's own launch library, no ROS 2 install needed (Humble or Jazzy; from the
+  repository root, ../shared/tools/ros2_launch/README.md):
+
+    ../shared/tools/ros2_launch/ros2-launch jazzy launch-scripts/merge.launch.xml \
         condition:=congested strategy:=risk seed:=3 clock_mode:=lockstep
+    ../shared/tools/ros2_launch/ros2-launch humble launch-scripts/merge.launch.xml seed:=3
 
-  The nodes are cargo binaries, not a ROS package, so `<node pkg=... exec=...>` cannot find
-  them: each is an `<executable cmd="...">` with its path under `bin_dir` (build them first with
-  `cargo build --workspace --bins`). sim_bridge prints the run summary and exits at the
-  end of the scenario; `on_exit="shutdown"` then stops every other process, as merge.sh does.
-  Each node is given only its own parameters: /** (suite.param.yaml), its own file, the
-  road (config/map/merge.param.yaml) where it needs it, and the run's arguments as its own keys.
-  With riskmerge_msgs built in the workspace, `ros2 topic echo /risk/merge` shows the posteriors.
+  With ROS 2 sourced (from any directory; ros2 launch FILE with show-args lists the arguments):
+
+    ros2 launch launch-scripts/merge.launch.xml condition:=congested seed:=3 bag_dir:=/tmp/bags
+
+  The body is launch-scripts/riskmerge_suite.launch.py, included with every argument: Humble's
+  XML frontend cannot end a launch when one process exits (no on_exit on executable, no
+  event handlers), an executable cmd passes a var holding blanks as one argv element, and the
+  summary, respawn limits and the gap50/gap85 calibration pass need logic. It uses only the
+  launch API that Humble and Jazzy share (OnProcessExit, ExecuteProcess with an argv list).
+
+  Options of merge.sh and their launch arguments: condition, strategy, seed, sensor-seed
+  (sensor_seed), clock (clock_mode), perception, backend, duration, warm-up (warm_up), timeout,
+  no-record (record:=false), bag-dir, bag-name, bag-form (bag_dir, bag_name, bag_form), log-dir
+  (log_dir: node logs NODE.out / NODE.log and the pids file, as merge.sh writes them), domain,
+  rt-priority (rt_priority), respawn, respawn-delay, respawn-limit (respawn, respawn_delay,
+  respawn_limit: the same back-off as merge.sh on Humble and Jazzy alike, not launch's own
+  respawn), node-args NODE "ARGS" (NODE_args:="ARGS", e.g. risk_assessment_args), fault "ARGS"
+  (fault:="ARGS", several separated by semicolons). Not here: no-build (launch does not build).
+  The environment variables of merge.sh (RISKMERGE_BIN_DIR, RISKMERGE_WRAP_NODE, ROS_DOMAIN_ID,
+  ROS_AUTOMATIC_DISCOVERY_RANGE, ROS_STATIC_PEERS) work the same. Exit status: 0 when the
+  scenario ran to its end; 1 (with the reason logged by launch) when sim_bridge failed, a node
+  died, the timeout passed or the launch was interrupted.
 -->
 <launch>
-  <arg name="root" default="."/>
-  <arg name="bin_dir" default="$(var root)/target/debug"/>
-  <arg name="scenario" default="merge"/>
-  <arg name="condition" default="near-congested"/>
-  <arg name="strategy" default="risk"/>
-  <arg name="seed" default="1"/>
-  <arg name="sensor_seed" default="1"/>
-  <arg name="clock_mode" default="lockstep"/>
-  <arg name="perception" default="ground-truth"/>
-  <!-- respawn:=true restarts a node that dies (not sim_bridge), like the respawn option of merge.sh -->
-  <arg name="respawn" default="false"/>
-  <arg name="respawn_delay" default="1.0"/>
-  <let name="cfg" value="$(var root)/config"/>
-  <!-- gap50 / gap85: the critical gaps of the condition, a planner parameter file written by
-       `riskmerge gaps` (its options: condition C, params-out FILE); pass gaps_file:=FILE -->
-  <arg name="gaps_file" default="$(var root)/config/planner.param.yaml"/>
-  <let name="suite" value="--ros-args --params-file $(var cfg)/suite.param.yaml -p suite.clock_mode:=$(var clock_mode)"/>
-  <let name="map" value="$(var cfg)/map/merge.param.yaml"/>
+  <let name="scenario" value="merge"/>
+  <arg name="root" default="$(dirname)/.." description="repository root (config/ is read from it)"/>
+  <arg name="bin_dir" default="" description="node binaries (default: RISKMERGE_BIN_DIR, else CARGO_TARGET_DIR or root/target, /debug)"/>
+  <arg name="condition" default="near-congested" description="uncongested | near-congested | congested"/>
+  <arg name="strategy" default="risk" description="risk | gap50 | gap85 | ttc"/>
+  <arg name="seed" default="1" description="traffic seed"/>
+  <arg name="sensor_seed" default="1" description="sensor-noise seed"/>
+  <arg name="clock_mode" default="lockstep" description="lockstep | realtime"/>
+  <arg name="perception" default="ground-truth" description="ground-truth | sensors (sensors also starts the perception node)"/>
+  <arg name="backend" default="builtin" description="traffic simulator of sim_bridge: builtin | sumo"/>
+  <arg name="duration" default="" description="simulated run length after the AV appears, s (sim_bridge max_run_s; empty: its file's)"/>
+  <arg name="warm_up" default="" description="traffic-only warm-up, s (sim_bridge warm_up_s; empty: its file's)"/>
+  <arg name="timeout" default="600" description="wall-clock limit of the whole run, s (0: none)"/>
+  <arg name="record" default="true" description="start the recorder (a bag of every topic)"/>
+  <arg name="bag_dir" default="" description="directory the bag is written into (default: bags/ of the working directory)"/>
+  <arg name="bag_name" default="" description="bag name (default: riskmerge_YYYYmmdd_HHMMSS, UTC)"/>
+  <arg name="bag_form" default="" description="directory (NAME/NAME_0.mcap + metadata.yaml, default) | file (NAME.mcap)"/>
+  <arg name="log_dir" default="" description="node logs and pids (default: a new directory under TMPDIR or /tmp)"/>
+  <arg name="domain" default="" description="ROS_DOMAIN_ID of the nodes (default: the environment's)"/>
+  <arg name="rt_priority" default="10" description="realtime clock: SCHED_FIFO priority of the nodes, sim_bridge one above (0: normal scheduler)"/>
+  <arg name="respawn" default="false" description="restart a node (not sim_bridge) that exits before the run ends"/>
+  <arg name="respawn_delay" default="1" description="wait before the first restart of a node, s; each further one waits twice as long, at most 30 s"/>
+  <arg name="respawn_limit" default="5" description="restart one node at most this often; past it a recorder stays down, another node ends the run"/>
+  <arg name="gaps_file" default="" description="gap50 / gap85: planner parameter file of critical gaps (default: written by riskmerge gaps for the condition)"/>
+  <arg name="fault" default="" description="ros-args of a fault_injector node to start as well; several separated by semicolons"/>
+  <arg name="output" default="log" description="node output as launch has it: log (stderr on screen, all in launch's log) | screen | both | own_log | full; log_dir gets it in any case"/>
+  <arg name="sim_bridge_args" default="" description="extra ros-args for sim_bridge"/>
+  <arg name="perception_args" default="" description="extra ros-args for perception"/>
+  <arg name="risk_assessment_args" default="" description="extra ros-args for risk_assessment"/>
+  <arg name="planner_args" default="" description="extra ros-args for planner"/>
+  <arg name="controller_args" default="" description="extra ros-args for controller"/>
+  <arg name="recorder_args" default="" description="extra ros-args for recorder"/>
 
-  <executable name="risk_assessment" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
-      cmd="$(var bin_dir)/risk_assessment $(var suite) --params-file $(var cfg)/risk_assessment.param.yaml"/>
-  <executable name="planner" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
-      cmd="$(var bin_dir)/planner $(var suite) --params-file $(var cfg)/planner.param.yaml --params-file $(var gaps_file) -p scenario:=merge -p merge.strategy:=$(var strategy) -p run.label:=$(var scenario)_$(var condition) -p run.seed:=$(var seed)"/>
-  <executable name="controller" output="screen" respawn="$(var respawn)" respawn_delay="$(var respawn_delay)"
-      cmd="$(var bin_dir)/controller $(var suite) --params-file $(var cfg)/controller.param.yaml --params-file $(var map)"/>
-  <executable name="recorder" output="screen"
-      cmd="$(var bin_dir)/recorder --ros-args --params-file $(var cfg)/recorder.param.yaml -p use_sim_time:=true"/>
-  <executable name="sim_bridge" output="screen" on_exit="shutdown"
-      cmd="$(var bin_dir)/sim_bridge $(var suite) --params-file $(var cfg)/sim_bridge.param.yaml --params-file $(var map) -p kind:=$(var scenario) -p condition:=$(var condition) -p strategy:=$(var strategy) -p seed:=$(var seed) -p sensor_seed:=$(var sensor_seed) -p perception:=$(var perception)"/>
+  <include file="$(dirname)/riskmerge_suite.launch.py">
+    <arg name="scenario" value="$(var scenario)"/>
+    <arg name="root" value="$(var root)"/>
+    <arg name="bin_dir" value="$(var bin_dir)"/>
+    <arg name="condition" value="$(var condition)"/>
+    <arg name="strategy" value="$(var strategy)"/>
+    <arg name="seed" value="$(var seed)"/>
+    <arg name="sensor_seed" value="$(var sensor_seed)"/>
+    <arg name="clock_mode" value="$(var clock_mode)"/>
+    <arg name="perception" value="$(var perception)"/>
+    <arg name="backend" value="$(var backend)"/>
+    <arg name="duration" value="$(var duration)"/>
+    <arg name="warm_up" value="$(var warm_up)"/>
+    <arg name="timeout" value="$(var timeout)"/>
+    <arg name="record" value="$(var record)"/>
+    <arg name="bag_dir" value="$(var bag_dir)"/>
+    <arg name="bag_name" value="$(var bag_name)"/>
+    <arg name="bag_form" value="$(var bag_form)"/>
+    <arg name="log_dir" value="$(var log_dir)"/>
+    <arg name="domain" value="$(var domain)"/>
+    <arg name="rt_priority" value="$(var rt_priority)"/>
+    <arg name="respawn" value="$(var respawn)"/>
+    <arg name="respawn_delay" value="$(var respawn_delay)"/>
+    <arg name="respawn_limit" value="$(var respawn_limit)"/>
+    <arg name="gaps_file" value="$(var gaps_file)"/>
+    <arg name="fault" value="$(var fault)"/>
+    <arg name="output" value="$(var output)"/>
+    <arg name="sim_bridge_args" value="$(var sim_bridge_args)"/>
+    <arg name="perception_args" value="$(var perception_args)"/>
+    <arg name="risk_assessment_args" value="$(var risk_assessment_args)"/>
+    <arg name="planner_args" value="$(var planner_args)"/>
+    <arg name="controller_args" value="$(var controller_args)"/>
+    <arg name="recorder_args" value="$(var recorder_args)"/>
+  </include>
 </launch>
