@@ -545,17 +545,50 @@ class Hostile:
         self.writer.write(sample)
         self.sent += 1
 
+    def close(self) -> None:
+        """Deletes the participant and its writer now (Cyclone's Python binding deletes an
+        entity when it is collected; a failed test's traceback would keep this one alive, and
+        its writer would make every later lockstep run on the domain refuse to start)."""
+        dp, self.dp, self.writer = self.dp, None, None
+        if dp is not None:
+            dp.__del__()
+
+
+@pytest.fixture
+def hostile() -> Any:
+    """Makes `Hostile` writers (`hostile(topic, type)`), deleted when the test ends, passed or
+    failed."""
+    made: list[Hostile] = []
+
+    def make(topic: str, type_name: str) -> Hostile:
+        h = Hostile(topic, type_name)
+        made.append(h)
+        return h
+
+    yield make
+    for h in made:
+        h.close()
+
+
+def seen_counts(r: Run) -> dict[str, Any]:
+    """What the test's participant received, per topic, and the newest /clock: for the
+    message of an assertion about what it should have seen."""
+    counts: dict[str, Any] = {t: len(v) for t, v in r.seen.samples.items()}
+    if r.seen.of("clock"):
+        counts["newest_clock_s"] = sec(newest_clock(r.seen.of("clock")))
+    return counts
+
 
 def newest_clock(r_seen: list[tuple[int, Any]]) -> Any:
     return max((c.clock for _, c in r_seen), key=sec)
 
 
-def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
+def test_hostile_merge_risk_with_threshold_one(tmp_path: Path, hostile: Any) -> None:
     """From State 2 on, a foreign publisher sends /risk/merge saying threshold 1.0 (so
     posteriors of 0.9 read as "safe") at 50 Hz for 3 s, stamped one step ahead of the clock
     so that the planner pairs it. The planner decides at its own threshold: it refuses that
     risk (ERROR), and merges only on the risk node's own posteriors saying safe."""
-    hostile = Hostile("rt/risk/merge", "riskmerge_msgs/MergeRisk")
+    foreign = hostile("rt/risk/merge", "riskmerge_msgs/MergeRisk")
     mr, side_t = dds.TYPES["riskmerge_msgs/MergeRisk"], dds.TYPES["riskmerge_msgs/SideRisk"]
     Time, Header = dds.TYPES["builtin_interfaces/Time"], dds.TYPES["std_msgs/Header"]
 
@@ -581,7 +614,7 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
             if clocks:
                 now = sec(clocks[-1][1].clock) + 0.02
                 stamp = Time(sec=int(now), nanosec=int(round((now % 1) * 1e9)) % 1_000_000_000)
-                hostile.send(mr(header=Header(stamp=stamp, frame_id="base_link"),
+                foreign.send(mr(header=Header(stamp=stamp, frame_id="base_link"),
                                 lead=side(0), lag=side(1), threshold=1.0, safe_to_merge=True,
                                 risk_status=False, cycle=0))
             time.sleep(0.02)
@@ -594,8 +627,8 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
             threading.Thread(target=feed, args=(ctx,), daemon=True).start()
 
     r = run_suite(tmp_path, hooks=[hook])
-    assert "hostile_start" in r.marks, "the planner was never seen in State 2"
-    assert hostile.sent > 50, (hostile.sent, r.marks.get("hostile_error"))
+    assert "hostile_start" in r.marks, ("the planner was never seen in State 2", seen_counts(r))
+    assert foreign.sent > 50, (foreign.sent, r.marks.get("hostile_error"))
     assert_safe_end(r)
     begin = r.marks["hostile_start"]
     raised, cleared = assert_raised_and_cleared(r, "planner: inputs",
@@ -613,11 +646,11 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path) -> None:
     assert_no_maneuver_on_late_data(r)
 
 
-def test_one_far_future_stamp_on_surroundings(tmp_path: Path) -> None:
+def test_one_far_future_stamp_on_surroundings(tmp_path: Path, hostile: Any) -> None:
     """One /perception/surroundings stamped 1000 s ahead, from a foreign publisher, 2 s into
     the run: every reader rejects it at the boundary (counted as `future`), none latches on
     it, and the run goes on to its merge."""
-    hostile = Hostile("rt/perception/surroundings", "riskmerge_msgs/Surroundings")
+    foreign = hostile("rt/perception/surroundings", "riskmerge_msgs/Surroundings")
     Time, Header = dds.TYPES["builtin_interfaces/Time"], dds.TYPES["std_msgs/Header"]
 
     def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
@@ -628,10 +661,10 @@ def test_one_far_future_stamp_on_surroundings(tmp_path: Path) -> None:
         ctx["marks"]["future"] = time.time_ns()
         far = Header(stamp=Time(sec=s.header.stamp.sec + 1000, nanosec=s.header.stamp.nanosec),
                      frame_id=s.header.frame_id)
-        hostile.send(dataclasses.replace(s, header=far))
+        foreign.send(dataclasses.replace(s, header=far))
 
     r = run_suite(tmp_path, hooks=[hook])
-    assert "future" in r.marks
+    assert "future" in r.marks, seen_counts(r)
     assert_safe_end(r)
     assert_no_maneuver_on_late_data(r)
     # Counted by the readers the test sees report (the controller's rejection shows below:
@@ -645,21 +678,21 @@ def test_one_far_future_stamp_on_surroundings(tmp_path: Path) -> None:
         assert not far, (topic, far[:1])
 
 
-def test_one_far_future_clock(tmp_path: Path) -> None:
+def test_one_far_future_clock(tmp_path: Path, hostile: Any) -> None:
     """One /clock 1000 s ahead from a foreign publisher, 2 s into a sensors-mode run: no
     node's clock follows the spike (it is held back until a second sample would confirm
     it), perception runs no cycle on it, and the run goes on to its merge."""
-    hostile = Hostile("rt/clock", "rosgraph_msgs/Clock")
+    foreign = hostile("rt/clock", "rosgraph_msgs/Clock")
     clock_t, Time = dds.TYPES["rosgraph_msgs/Clock"], dds.TYPES["builtin_interfaces/Time"]
 
     def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
         if topic != "clock" or "future" in ctx["marks"] or sec(s.clock) < WARM_UP_S + 2.0:
             return
         ctx["marks"]["future"] = time.time_ns()
-        hostile.send(clock_t(clock=Time(sec=s.clock.sec + 1000, nanosec=s.clock.nanosec)))
+        foreign.send(clock_t(clock=Time(sec=s.clock.sec + 1000, nanosec=s.clock.nanosec)))
 
     r = run_suite(tmp_path, "--perception", "sensors", hooks=[hook])
-    assert "future" in r.marks
+    assert "future" in r.marks, seen_counts(r)
     assert_safe_end(r)
     assert_no_maneuver_on_late_data(r)
     counted = [int(values(st).get("future", "0")) for _, st in statuses(r, "perception: inputs")]
