@@ -11,8 +11,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::{Args, Subcommand};
-use riskmerge_params::doc::{self, NodeDoc, Output, ParamDoc};
-use riskmerge_params::{NodeConfig, ParamValue};
+use riskmerge_params::NodeConfig;
+use riskmerge_params::doc::{self, NodeDoc, Output};
 use schemars::JsonSchema;
 
 use super::UsageError;
@@ -122,18 +122,7 @@ fn entries() -> anyhow::Result<Vec<Entry>> {
     use riskmerge_sim_bridge::ScenarioConfig;
     use riskmerge_suite::bridge_params::BridgeParams;
 
-    let suite = doc::describe_shared(&SuiteParams::default(), "suite")
-        .context("documenting suite")?
-        .with_leading(ParamDoc {
-            key: "use_sim_time".into(),
-            value: ParamValue::Bool(true),
-            unit: None,
-            allowed: Vec::new(),
-            choices: Vec::new(),
-            description: "Node time = /clock (published by sim_bridge); the launch scripts \
-                          pass this file to every node."
-                .into(),
-        });
+    let suite = SuiteParams::doc().context("documenting suite")?;
     Ok(vec![
         node::<RiskConfig>(
             "config/risk_assessment.param.yaml",

@@ -28,6 +28,7 @@
 
 pub mod cycles;
 pub mod error;
+pub mod help;
 pub mod lockstep;
 pub mod params;
 pub mod runtime;

@@ -55,6 +55,28 @@ impl Default for SuiteParams {
     }
 }
 
+impl SuiteParams {
+    /// The documentation of the `/**` section every suite node reads
+    /// (`config/suite.param.yaml`): `use_sim_time` (read by the node runtime, not a field)
+    /// and `suite.*`.
+    pub fn doc() -> Result<riskmerge_params::doc::NodeDoc, ParamError> {
+        Ok(
+            riskmerge_params::doc::describe_shared(&SuiteParams::default(), "suite")?.with_leading(
+                riskmerge_params::doc::ParamDoc {
+                    key: "use_sim_time".into(),
+                    value: ParamValue::Bool(true),
+                    unit: None,
+                    allowed: Vec::new(),
+                    choices: Vec::new(),
+                    description: "Node time = /clock (published by sim_bridge); the launch \
+                                  scripts pass this file to every node."
+                        .into(),
+                },
+            ),
+        )
+    }
+}
+
 impl NodeConfig for SuiteParams {
     const NODE_NAME: &'static str = "suite";
 

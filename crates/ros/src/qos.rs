@@ -41,6 +41,23 @@ const RELIABLE: Reliability = Reliability::Reliable {
     when_full: WhenFull::DEFAULT,
 };
 
+/// The profile in words, as the presets' table has it (`reliable, volatile, keep last 64`).
+pub fn describe(q: &QosProfile) -> String {
+    let reliability = match q.reliability {
+        Reliability::BestEffort => "best effort",
+        Reliability::Reliable { .. } => "reliable",
+    };
+    let durability = match q.durability {
+        Durability::Volatile => "volatile",
+        Durability::TransientLocal => "transient local",
+    };
+    let history = match q.history {
+        History::KeepLast { depth } => format!("keep last {depth}"),
+        History::KeepAll => "keep all".to_owned(),
+    };
+    format!("{reliability}, {durability}, {history}")
+}
+
 /// Raw sensor streams: best effort, volatile, keep last 5.
 pub fn sensor_data() -> QosProfile {
     base(Reliability::BestEffort, Durability::Volatile, SENSOR_DEPTH)
@@ -104,6 +121,19 @@ mod tests {
             History::KeepLast { depth } => depth,
             History::KeepAll => usize::MAX,
         }
+    }
+
+    #[test]
+    fn profiles_read_as_the_table_says() {
+        assert_eq!(
+            describe(&sensor_data()),
+            "best effort, volatile, keep last 5"
+        );
+        assert_eq!(describe(&reliable(64)), "reliable, volatile, keep last 64");
+        assert_eq!(
+            describe(&latched()),
+            "reliable, transient local, keep last 1"
+        );
     }
 
     #[test]

@@ -27,6 +27,7 @@ use std::collections::VecDeque;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use riskmerge_params::{Checker, NodeConfig, Range};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Samples held at most in `delay` mode.
@@ -40,7 +41,7 @@ pub const DEFAULT_PARAM_FILE: &str =
 pub const DEFAULT_PARAM_FILE_NAME: &str = "<fault_injector defaults>";
 
 /// What happens to samples inside the fault window.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum FaultMode {
     /// Forward everything.
@@ -67,7 +68,7 @@ impl FaultMode {
 }
 
 /// Which clock the fault window is judged by.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum WindowClock {
     /// The node clock (`use_sim_time`).
@@ -107,7 +108,7 @@ fn forever() -> f64 {
 }
 
 /// Parameters of the `fault_injector` node.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FaultConfig {
     /// Topic read.

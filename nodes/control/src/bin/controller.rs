@@ -26,6 +26,7 @@ use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
+use riskmerge_node::help::{self, Direction, NodeHelp, TopicDoc};
 use riskmerge_node::params::{ClockMode, load, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
@@ -197,6 +198,34 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     Ok(())
 }
 
+fn help() -> Result<NodeHelp, String> {
+    let q = topics::pipeline;
+    let mut topics = vec![
+        TopicDoc::of::<Surroundings>(Direction::In, topics::SURROUNDINGS, q()),
+        TopicDoc::of::<PlannerState>(Direction::In, topics::PLANNER_STATE, q()),
+        TopicDoc::of::<AckermannDriveStamped>(Direction::Out, topics::COMMAND, q()),
+    ];
+    topics.extend(help::standard_topics(true));
+    Ok(NodeHelp {
+        name: NAME,
+        summary: "IDM speed and MPC steering (METHOD §8) following the planner's state, with \
+                  the fail-safe holds, as /control/command",
+        topics,
+        params: vec![
+            help::params_of::<ControllerConfig>()?,
+            help::map_params()?,
+            help::suite_params()?,
+        ],
+        notes: vec![
+            "Shipped files: config/suite.param.yaml, config/controller.param.yaml and the road \
+             config/map/merge.param.yaml (or lane_change.param.yaml), which is required.",
+        ],
+    })
+}
+
 fn main() -> ExitCode {
+    if help::asked(std::env::args().skip(1)) {
+        return help::print(help);
+    }
     riskmerge_node::error::main(NAME, run)
 }

@@ -27,6 +27,8 @@ use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, NoSecondary, Node, Pairing, spin};
+use riskmerge_node::help::{self, Direction, NodeHelp, TopicDoc};
+
 use riskmerge_node::params::{load, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
@@ -175,6 +177,59 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     Ok(())
 }
 
+fn help() -> Result<NodeHelp, String> {
+    let q = topics::pipeline;
+    let mut topics = vec![TopicDoc::of::<ClockMsg>(
+        Direction::In,
+        riskmerge_ros::clock::CLOCK_TOPIC,
+        q(),
+    )];
+    for t in topics::RADARS {
+        topics.push(TopicDoc::of::<RadarTracks>(Direction::In, t, q()));
+    }
+    topics.push(TopicDoc::of::<LaneMarking>(
+        Direction::In,
+        topics::CAMERA_LEFT,
+        q(),
+    ));
+    topics.push(TopicDoc::of::<LaneMarking>(
+        Direction::In,
+        topics::CAMERA_RIGHT,
+        q(),
+    ));
+    topics.push(TopicDoc::of::<NavSatFix>(Direction::In, topics::GPS, q()));
+    topics.push(TopicDoc::of::<TwistStamped>(
+        Direction::In,
+        topics::ODOMETRY,
+        q(),
+    ));
+    topics.push(TopicDoc::of::<Surroundings>(
+        Direction::Out,
+        topics::SURROUNDINGS,
+        q(),
+    ));
+    topics.extend(help::standard_topics(false));
+    Ok(NodeHelp {
+        name: NAME,
+        summary: "the AV's surroundings (lanes, ego state, tracked lead and lag) from the \
+                  cameras' lane markings, four radars, GPS and odometry, every /clock step, as \
+                  /perception/surroundings",
+        topics,
+        params: vec![
+            help::params_of::<PerceptionConfig>()?,
+            help::map_params()?,
+            help::suite_params()?,
+        ],
+        notes: vec![
+            "Shipped files: config/suite.param.yaml, config/perception.param.yaml and the road \
+             config/map/merge.param.yaml (or lane_change.param.yaml), which is required.",
+        ],
+    })
+}
+
 fn main() -> ExitCode {
+    if help::asked(std::env::args().skip(1)) {
+        return help::print(help);
+    }
     riskmerge_node::error::main(NAME, run)
 }

@@ -30,6 +30,8 @@ use riskmerge_msgs::riskmerge_msgs::msg::{
 };
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
+use riskmerge_node::help::{self, Direction, NodeHelp, TopicDoc};
+
 use riskmerge_node::params::{ClockMode, load_extra, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
@@ -221,6 +223,37 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     Ok(())
 }
 
+fn help() -> Result<NodeHelp, String> {
+    let q = topics::pipeline;
+    let mut topics = vec![
+        TopicDoc::of::<Surroundings>(Direction::In, topics::SURROUNDINGS, q()),
+        TopicDoc::of::<MergeRisk>(Direction::In, topics::MERGE_RISK, q()).only("merge"),
+        TopicDoc::of::<PlannerState>(Direction::Out, topics::PLANNER_STATE, q()),
+        TopicDoc::of::<ManeuverEvent>(Direction::Out, topics::PLANNER_EVENTS, topics::events()),
+        TopicDoc::of::<LaneChangeRisk>(Direction::Out, topics::LANE_CHANGE_RISK, q())
+            .only("lane change"),
+    ];
+    topics.extend(help::standard_topics(true));
+    let own = help::params_of::<PlannerConfig>()?
+        .with_extra(help::params_of::<PlannerNodeParams>()?)
+        .map_err(|e| e.to_string())?;
+    Ok(NodeHelp {
+        name: NAME,
+        summary: "the merge FSM (METHOD §7) and the lane-change decision (METHOD §8) on the \
+                  surroundings and the merge risk, as /planner/state and /planner/events",
+        topics,
+        params: vec![own, help::map_params()?, help::suite_params()?],
+        notes: vec![
+            "Shipped files: config/suite.param.yaml, config/planner.param.yaml and the road \
+             config/map/merge.param.yaml (or lane_change.param.yaml). gap50/gap85 need \
+             merge.critical_gaps (a file written by `riskmerge gaps`).",
+        ],
+    })
+}
+
 fn main() -> ExitCode {
+    if help::asked(std::env::args().skip(1)) {
+        return help::print(help);
+    }
     riskmerge_node::error::main(NAME, run)
 }

@@ -18,6 +18,7 @@ use std::time::Duration;
 use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, Surroundings};
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, NoSecondary, Node, Pairing, spin};
+use riskmerge_node::help::{self, Direction, NodeHelp, TopicDoc};
 use riskmerge_node::params::{load, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
@@ -98,6 +99,26 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     Ok(())
 }
 
+fn help() -> Result<NodeHelp, String> {
+    let q = topics::pipeline;
+    let mut topics = vec![
+        TopicDoc::of::<Surroundings>(Direction::In, topics::SURROUNDINGS, q()),
+        TopicDoc::of::<MergeRisk>(Direction::Out, topics::MERGE_RISK, q()),
+    ];
+    topics.extend(help::standard_topics(true));
+    Ok(NodeHelp {
+        name: NAME,
+        summary: "the merge risk (METHOD §6: priors, likelihoods, posteriors of the lead and \
+                  lag gaps) of every Surroundings, as /risk/merge",
+        topics,
+        params: vec![help::params_of::<RiskConfig>()?, help::suite_params()?],
+        notes: vec!["Shipped files: config/suite.param.yaml, config/risk_assessment.param.yaml."],
+    })
+}
+
 fn main() -> ExitCode {
+    if help::asked(std::env::args().skip(1)) {
+        return help::print(help);
+    }
     riskmerge_node::error::main(NAME, run)
 }

@@ -18,6 +18,7 @@
 
 use std::time::{Duration, Instant};
 
+use riskmerge_node::help::{self, NodeHelp};
 use riskmerge_node::params::load;
 use riskmerge_node::topics;
 use riskmerge_node::{NodeError, exit_with};
@@ -198,7 +199,50 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     Ok(())
 }
 
+fn help() -> Result<NodeHelp, String> {
+    use riskmerge_node::help::{Direction, TopicDoc};
+    let example = FaultConfig::new(
+        "/faults/sensors/gps/fix",
+        "/sensors/gps/fix",
+        "sensor_msgs/msg/NavSatFix",
+        FaultMode::Pass,
+    );
+    let doc = riskmerge_params::doc::describe(&example).map_err(|e| e.to_string())?;
+    let mut topics = vec![
+        TopicDoc {
+            direction: Direction::In,
+            topic: "input_topic".to_owned(),
+            type_name: "type".to_owned(),
+            qos: topics::pipeline(),
+            when: None,
+        },
+        TopicDoc {
+            direction: Direction::Out,
+            topic: "output_topic".to_owned(),
+            type_name: "type".to_owned(),
+            qos: topics::pipeline(),
+            when: None,
+        },
+    ];
+    topics.extend(help::standard_topics(true));
+    Ok(NodeHelp {
+        name: "fault_injector",
+        summary: "relays one topic of any type (raw CDR) and drops, freezes or delays it over \
+                  a window of the node clock, for fault-injection tests",
+        topics,
+        params: vec![doc],
+        notes: vec![
+            "input_topic, output_topic and type have no default (the values shown are an \
+             example); remap the writer of the topic onto input_topic. Started by \
+             `merge.sh --fault \"ARGS\"`.",
+        ],
+    })
+}
+
 fn main() -> std::process::ExitCode {
+    if help::asked(std::env::args().skip(1)) {
+        return help::print(help);
+    }
     match setup_node("fault_injector", "/", std::env::args().skip(1)) {
         Ok(ns) => exit_with("fault_injector", run(ns)),
         Err(e) => {

@@ -32,6 +32,7 @@ use std::io::Write;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
+use riskmerge_node::help::{self, NodeHelp};
 use riskmerge_recorder::metadata::metadata_yaml;
 use riskmerge_recorder::naming::{bag_name, output_paths};
 use riskmerge_recorder::{BagWriter, OutputForm, RecorderConfig};
@@ -65,7 +66,26 @@ impl From<SessionError> for Failure {
     }
 }
 
+fn help() -> Result<NodeHelp, String> {
+    Ok(NodeHelp {
+        name: "recorder",
+        summary: "records every topic of the graph (or those its parameters select) into an \
+                  MCAP bag (ROS 2 profile, rosbag2 directory or one file), as raw CDR",
+        topics: help::standard_topics(true),
+        params: vec![help::params_of::<RecorderConfig>()?],
+        notes: vec![
+            "Topics: every topic any writer publishes, found in the DDS graph, each read with \
+             the QoS its writers offer. Stdout: `bag: PATH` at start, one JSON line of counts \
+             and per-writer losses at the end. Exit 3: the disk filled up (the bag is \
+             finished if the space allows). Shipped file: config/recorder.param.yaml.",
+        ],
+    })
+}
+
 fn main() -> ExitCode {
+    if help::asked(std::env::args().skip(1)) {
+        return help::print(help);
+    }
     let mut setup = match setup_node("recorder", "/", std::env::args().skip(1)) {
         Ok(s) => s,
         Err(e) => {

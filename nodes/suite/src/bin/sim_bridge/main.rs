@@ -42,6 +42,7 @@ use riskmerge_msgs::diagnostic_msgs::msg::DiagnosticArray;
 use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
 use riskmerge_msgs::time::{from_sec, to_nanos};
 use riskmerge_node::NodeError;
+use riskmerge_node::help::{self, NodeHelp};
 use riskmerge_node::params::ClockMode;
 use riskmerge_node::topics;
 use riskmerge_node::wait::Ticker;
@@ -368,7 +369,76 @@ fn run(
     Ok(summary)
 }
 
+fn help() -> Result<NodeHelp, String> {
+    use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+    use riskmerge_msgs::radar_msgs::msg::RadarTracks;
+    use riskmerge_msgs::riskmerge_msgs::msg::{LaneMarking, Surroundings, TrafficState};
+    use riskmerge_msgs::rosgraph_msgs::msg::Clock;
+    use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
+    use riskmerge_node::help::{Direction::In, Direction::Out, TopicDoc};
+    let q = topics::pipeline;
+    let sensors = "perception: sensors";
+    let mut t = vec![
+        TopicDoc::of::<Clock>(Out, "/clock", riskmerge_ros::qos::clock_publisher()),
+        TopicDoc::of::<TrafficState>(Out, topics::GROUND_TRUTH, q()),
+        TopicDoc::of::<ManeuverEvent>(Out, topics::SIM_EVENTS, topics::events()),
+        TopicDoc::of::<Surroundings>(Out, topics::SURROUNDINGS, q())
+            .only("perception: ground-truth"),
+    ];
+    for r in topics::RADARS {
+        t.push(TopicDoc::of::<RadarTracks>(Out, r, q()).only(sensors));
+    }
+    t.push(TopicDoc::of::<LaneMarking>(Out, topics::CAMERA_LEFT, q()).only(sensors));
+    t.push(TopicDoc::of::<LaneMarking>(Out, topics::CAMERA_RIGHT, q()).only(sensors));
+    t.push(TopicDoc::of::<NavSatFix>(Out, topics::GPS, q()).only(sensors));
+    t.push(TopicDoc::of::<TwistStamped>(Out, topics::ODOMETRY, q()).only(sensors));
+    t.push(TopicDoc::of::<AckermannDriveStamped>(
+        In,
+        topics::COMMAND,
+        q(),
+    ));
+    t.push(TopicDoc::of::<PlannerState>(In, topics::PLANNER_STATE, q()));
+    t.push(TopicDoc::of::<ManeuverEvent>(
+        In,
+        topics::PLANNER_EVENTS,
+        topics::events(),
+    ));
+    t.push(TopicDoc::of::<DiagnosticArray>(
+        In,
+        riskmerge_ros::diagnostics::DIAGNOSTICS_TOPIC,
+        riskmerge_ros::qos::diagnostics(),
+    ));
+    t.extend(help::standard_topics(false));
+    let own = help::params_of::<riskmerge_sim_bridge::ScenarioConfig>()?
+        .with_extra(help::params_of::<
+            riskmerge_suite::bridge_params::BridgeParams,
+        >()?)
+        .map_err(|e| e.to_string())?;
+    Ok(NodeHelp {
+        name: "sim_bridge",
+        summary: "the simulator as a node: synthetic traffic (builtin or SUMO), the AV driven \
+                  by /control/command, sensors or ground-truth surroundings, /clock; prints the \
+                  run summary and exits at the end of the scenario",
+        topics: t,
+        params: vec![
+            own,
+            help::params_of::<riskmerge_sensors::SensorsConfig>()?,
+            help::map_params()?,
+            help::suite_params()?,
+        ],
+        notes: vec![
+            "Shipped files: config/suite.param.yaml, config/sim_bridge.param.yaml, the road \
+             config/map/merge.param.yaml (or lane_change.param.yaml); sensors from \
+             config/sensors.param.yaml's defaults. Stdout: the run summary (one JSON line). \
+             The in-process run is `riskmerge run`.",
+        ],
+    })
+}
+
 fn main() -> ExitCode {
+    if help::asked(std::env::args().skip(1)) {
+        return help::print(help);
+    }
     let mut ns = match setup_node("sim_bridge", "/", std::env::args().skip(1)) {
         Ok(s) => s,
         Err(e) => {
