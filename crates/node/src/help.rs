@@ -90,21 +90,7 @@ where
 }
 
 fn wrap(out: &mut String, indent: usize, text: &str, width: usize) {
-    let pad = " ".repeat(indent);
-    let mut line = String::new();
-    for word in text.split_whitespace() {
-        if !line.is_empty() && indent + line.len() + 1 + word.len() > width {
-            let _ = writeln!(out, "{pad}{line}");
-            line.clear();
-        }
-        if !line.is_empty() {
-            line.push(' ');
-        }
-        line.push_str(word);
-    }
-    if !line.is_empty() {
-        let _ = writeln!(out, "{pad}{line}");
-    }
+    riskmerge_params::doc::wrap_into(out, &" ".repeat(indent), text, width);
 }
 
 /// The help text.

@@ -386,11 +386,17 @@ pub fn unit_of(key: &str, description: &str) -> Option<String> {
 }
 
 fn wrap(out: &mut String, indent: usize, text: &str) {
-    let pad = " ".repeat(indent);
+    wrap_into(out, &format!("{}# ", " ".repeat(indent)), text, WIDTH);
+}
+
+/// Writes `text` into `out` as lines of at most `width` bytes (words are never split; a word
+/// longer than a line gets a line of its own), each starting with `prefix` (an indent, `# `
+/// for a comment).
+pub fn wrap_into(out: &mut String, prefix: &str, text: &str, width: usize) {
     let mut line = String::new();
     for word in text.split_whitespace() {
-        if !line.is_empty() && indent + 2 + line.len() + 1 + word.len() > WIDTH {
-            let _ = writeln!(out, "{pad}# {line}");
+        if !line.is_empty() && prefix.len() + line.len() + 1 + word.len() > width {
+            let _ = writeln!(out, "{prefix}{line}");
             line.clear();
         }
         if !line.is_empty() {
@@ -399,7 +405,7 @@ fn wrap(out: &mut String, indent: usize, text: &str) {
         line.push_str(word);
     }
     if !line.is_empty() {
-        let _ = writeln!(out, "{pad}# {line}");
+        let _ = writeln!(out, "{prefix}{line}");
     }
 }
 
