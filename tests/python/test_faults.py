@@ -12,6 +12,7 @@ time at 50 Hz, recorded to MCAP, while a fault is injected for real:
 - perception is killed in State 2 and respawned 3 s later (the controller holds straight
   wheels and brakes while no surroundings come); so is the planner (the controller holds
   the lane, braking, judging the planner's silence by its own clock);
+- perception's output goes nowhere, so no command ever comes (sim_bridge must hold the AV);
 - the surroundings are delayed 0.5 s, `/clock` stops for 3 s, a hostile `/risk/merge` says
   threshold 1.0, one Surroundings and one `/clock` come stamped 1000 s ahead (issue 17: see
   the section below, whose oracle is this participant's own receipt times).
@@ -446,6 +447,31 @@ def test_planner_killed_in_state_2_and_respawned(tmp_path: Path) -> None:
     for c in outage:
         assert c.drive.acceleration <= -SAFE_DECEL + 1e-6, c.drive
     assert_no_maneuver_on_late_data(r)
+    assert_bag_valid(r.bags[0])
+
+
+def test_no_command_ever_is_held(tmp_path: Path) -> None:
+    """Perception's output never reaches the planner and the controller (remapped away), so
+    the controller never commands anything: sim_bridge's drive-by-wire watchdog coasts the
+    AV for its command timeout after the start, then holds it in lane, braking, to a stop —
+    it does not drive on with zero acceleration (before this test, a controller that never
+    answered left the AV coasting past the merge lane's end)."""
+    r = run_suite(tmp_path, "--perception", "sensors",
+                  "--node-args", "perception", "-r /perception/surroundings:=/nowhere")
+    assert_safe_end(r)
+    steps = r.summary["steps"]
+    timeout_steps = 1.0 * 50  # run.command_timeout_s (1 s) at suite.rate_hz (50 Hz)
+    assert r.summary["held_steps"] >= steps - timeout_steps - 5, (r.summary["held_steps"], steps)
+    # From the recorded ground truth: the AV slowed down and stopped, straight in its lane.
+    av = [(sec(m.ros_msg.header.stamp), v)
+          for f in sorted(r.bags[0].glob("*.mcap"))
+          for m in read_ros2_messages(str(f), topics=["/sim/ground_truth"])
+          for v in m.ros_msg.vehicles if v.is_av]
+    assert av, "no AV in the ground truth"
+    t0 = av[0][0]
+    after = [v for t, v in av if t > t0 + 2.0]
+    assert after and after[-1].speed_mps < 0.1, (av[0][1].speed_mps, after[-1].speed_mps)
+    assert len({v.lane for _, v in av}) == 1, sorted({v.lane for _, v in av})
     assert_bag_valid(r.bags[0])
 
 

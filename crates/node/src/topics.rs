@@ -44,6 +44,19 @@ pub fn pipeline() -> QosProfile {
     qos::reliable(PIPELINE_DEPTH)
 }
 
+/// QoS of the readers of raw sensors and of perception's `/clock`, by clock mode. In
+/// lockstep, [`pipeline`] (reliable: every sample of every step, so the run is
+/// deterministic). In real time, best effort (volatile, keep last [`PIPELINE_DEPTH`]): a
+/// best-effort reader matches reliable and best-effort writers alike, so a sensor driver
+/// publishing with rclcpp's `SensorDataQoS` or a simulator's `/clock` (Gazebo, AWSIM: best
+/// effort, `ClockQoS`) is read as well as sim_bridge's reliable writers.
+pub fn sensor_input(mode: crate::params::ClockMode) -> QosProfile {
+    match mode {
+        crate::params::ClockMode::Lockstep => pipeline(),
+        crate::params::ClockMode::Realtime => qos::best_effort(PIPELINE_DEPTH),
+    }
+}
+
 /// QoS of `/sim/events` and `/planner/events`: reliable, deep (events are rare).
 pub fn events() -> QosProfile {
     qos::reliable(256)

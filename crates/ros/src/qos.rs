@@ -5,6 +5,7 @@
 //! | [`sensor_data`] | best effort | volatile | keep last 5 | raw sensors (`rmw_qos_profile_sensor_data`) |
 //! | [`state`] | reliable | volatile | keep last 10 | perception, risk, planner state, commands (ROS default profile) |
 //! | [`reliable`]`(n)` | reliable | volatile | keep last n | lockstep handshakes, anything that must not drop |
+//! | [`best_effort`]`(n)` | best effort | volatile | keep last n | real-time inputs that must match any writer (perception's sensors and `/clock`) |
 //! | [`latched`] | reliable | transient local | keep last 1 | static data a late joiner needs (map, config) |
 //! | [`clock_publisher`] | reliable | volatile | keep last 1 | `/clock` writer: matches best-effort and reliable readers |
 //! | [`clock_subscription`] | best effort | volatile | keep last 1 | `/clock` reader (`rclcpp::ClockQoS`) |
@@ -66,6 +67,11 @@ pub fn sensor_data() -> QosProfile {
 /// State and decision topics: reliable, volatile, keep last 10.
 pub fn state() -> QosProfile {
     reliable(STATE_DEPTH)
+}
+
+/// Best effort, volatile, keep last `depth` (at least 1): a reader that matches every writer.
+pub fn best_effort(depth: usize) -> QosProfile {
+    base(Reliability::BestEffort, Durability::Volatile, depth.max(1))
 }
 
 /// Reliable, volatile, keep last `depth` (at least 1).

@@ -5,7 +5,9 @@
 //! late — is replaced by the hold command (straight wheels, braking at
 //! `run.hold_decel_mps2`), and a command stamped beyond now + `suite.max_future_s` is
 //! rejected, so neither a dead controller nor one far-future stamp makes the AV drive on
-//! the last command for ever. Lockstep does not use it (each step waits for the command of
+//! the last command for ever. A controller that never sends a command is treated alike:
+//! the AV coasts (zero acceleration, straight) only for the timeout after the run starts,
+//! then holds. Lockstep does not use it (each step waits for the command of
 //! its own stamp).
 
 use riskmerge_sim_bridge::EgoCommand;
@@ -28,12 +30,14 @@ pub struct CommandWatch {
     max_future_s: f64,
     hold: EgoCommand,
     last: Option<(f64, EgoCommand)>,
+    start_s: f64,
 }
 
 impl CommandWatch {
     /// A watchdog holding after `timeout_s`, rejecting stamps beyond `max_future_s`, with
-    /// the hold command braking at `hold_decel_mps2` (positive).
-    pub fn new(timeout_s: f64, max_future_s: f64, hold_decel_mps2: f64) -> Self {
+    /// the hold command braking at `hold_decel_mps2` (positive), for a run starting at
+    /// `start_s` (sim time).
+    pub fn new(timeout_s: f64, max_future_s: f64, hold_decel_mps2: f64, start_s: f64) -> Self {
         CommandWatch {
             timeout_s,
             max_future_s,
@@ -42,6 +46,7 @@ impl CommandWatch {
                 steer: 0.0,
             },
             last: None,
+            start_s,
         }
     }
 
@@ -62,9 +67,11 @@ impl CommandWatch {
 
     /// The command to apply at `now_s`, and whether it is the hold command because the
     /// newest one is older than the timeout. Before any command: zero acceleration and
-    /// steering (the AV's initial state is the scenario's), not held.
+    /// steering (the AV's initial state is the scenario's), not held, for the timeout after
+    /// the start; later, the hold command (no controller has answered).
     pub fn command(&self, now_s: f64) -> (EgoCommand, bool) {
         match self.last {
+            None if now_s - self.start_s > self.timeout_s => (self.hold, true),
             None => (
                 EgoCommand {
                     accel: 0.0,
@@ -88,7 +95,7 @@ mod tests {
 
     #[test]
     fn the_newest_command_holds_until_it_is_older_than_the_timeout() {
-        let mut w = CommandWatch::new(0.5, 0.5, 1.7);
+        let mut w = CommandWatch::new(0.5, 0.5, 1.7, 10.0);
         let zero = EgoCommand {
             accel: 0.0,
             steer: 0.0,
@@ -112,8 +119,26 @@ mod tests {
     }
 
     #[test]
+    fn no_command_at_all_is_held_once_the_timeout_after_the_start_has_passed() {
+        let w = CommandWatch::new(1.0, 0.5, 4.0, 20.0);
+        let zero = EgoCommand {
+            accel: 0.0,
+            steer: 0.0,
+        };
+        assert_eq!(w.command(20.0), (zero, false));
+        assert_eq!(
+            w.command(21.0),
+            (zero, false),
+            "exactly the timeout: still coasting"
+        );
+        let (c, held) = w.command(21.02);
+        assert!(held, "no controller answered within the timeout");
+        assert_eq!((c.accel, c.steer), (-4.0, 0.0));
+    }
+
+    #[test]
     fn far_future_and_non_finite_commands_are_rejected() {
-        let mut w = CommandWatch::new(0.5, 0.5, 1.7);
+        let mut w = CommandWatch::new(0.5, 0.5, 1.7, 10.0);
         assert_eq!(w.received(10.0, 10.0, cmd(1.0)), Received::Taken);
         assert!(matches!(w.received(10.0, 1e6, cmd(4.0)), Received::Future(a) if a > 9e5));
         assert_eq!(

@@ -140,17 +140,20 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let stage = Perception::new(cfg, map).map_err(|e| NodeError::stage_config(NAME, e))?;
     let node = &mut ns.node;
     let q = topics::pipeline;
-    let clock = node.subscription::<ClockMsg>(riskmerge_ros::clock::CLOCK_TOPIC, q())?;
+    // Sensors and /clock: best effort in real time, so standard drivers match (topics.rs).
+    let mode = loaded.suite.clock_mode;
+    let s = || topics::sensor_input(mode);
+    let clock = node.subscription::<ClockMsg>(riskmerge_ros::clock::CLOCK_TOPIC, s())?;
     let mut radars = Vec::new();
     for t in topics::RADARS {
-        radars.push(node.subscription::<RadarTracks>(t, q())?);
+        radars.push(node.subscription::<RadarTracks>(t, s())?);
     }
     let sensors = Sensors {
-        left: node.subscription(topics::CAMERA_LEFT, q())?,
-        right: node.subscription(topics::CAMERA_RIGHT, q())?,
+        left: node.subscription(topics::CAMERA_LEFT, s())?,
+        right: node.subscription(topics::CAMERA_RIGHT, s())?,
         radars,
-        gps: node.subscription(topics::GPS, q())?,
-        odometry: node.subscription(topics::ODOMETRY, q())?,
+        gps: node.subscription(topics::GPS, s())?,
+        odometry: node.subscription(topics::ODOMETRY, s())?,
     };
     let output = node.publisher::<Surroundings>(topics::SURROUNDINGS, q())?;
     let mut rt = Runtime::new(node, loaded.use_sim_time)?;
@@ -178,36 +181,20 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
 }
 
 fn help() -> Result<NodeHelp, String> {
+    use Direction::{In, Out};
     let q = topics::pipeline;
-    let mut topics = vec![TopicDoc::of::<ClockMsg>(
-        Direction::In,
-        riskmerge_ros::clock::CLOCK_TOPIC,
-        q(),
-    )];
+    let s = || topics::sensor_input(riskmerge_node::params::ClockMode::Realtime);
+    let rt = "real time; reliable in lockstep";
+    let clock = riskmerge_ros::clock::CLOCK_TOPIC;
+    let mut topics = vec![TopicDoc::of::<ClockMsg>(In, clock, s()).only(rt)];
     for t in topics::RADARS {
-        topics.push(TopicDoc::of::<RadarTracks>(Direction::In, t, q()));
+        topics.push(TopicDoc::of::<RadarTracks>(In, t, s()).only(rt));
     }
-    topics.push(TopicDoc::of::<LaneMarking>(
-        Direction::In,
-        topics::CAMERA_LEFT,
-        q(),
-    ));
-    topics.push(TopicDoc::of::<LaneMarking>(
-        Direction::In,
-        topics::CAMERA_RIGHT,
-        q(),
-    ));
-    topics.push(TopicDoc::of::<NavSatFix>(Direction::In, topics::GPS, q()));
-    topics.push(TopicDoc::of::<TwistStamped>(
-        Direction::In,
-        topics::ODOMETRY,
-        q(),
-    ));
-    topics.push(TopicDoc::of::<Surroundings>(
-        Direction::Out,
-        topics::SURROUNDINGS,
-        q(),
-    ));
+    topics.push(TopicDoc::of::<LaneMarking>(In, topics::CAMERA_LEFT, s()).only(rt));
+    topics.push(TopicDoc::of::<LaneMarking>(In, topics::CAMERA_RIGHT, s()).only(rt));
+    topics.push(TopicDoc::of::<NavSatFix>(In, topics::GPS, s()).only(rt));
+    topics.push(TopicDoc::of::<TwistStamped>(In, topics::ODOMETRY, s()).only(rt));
+    topics.push(TopicDoc::of::<Surroundings>(Out, topics::SURROUNDINGS, q()));
     topics.extend(help::standard_topics(false));
     Ok(NodeHelp {
         name: NAME,

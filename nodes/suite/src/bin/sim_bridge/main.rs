@@ -196,6 +196,7 @@ fn run(
         run.command_timeout_s,
         suite.max_future_s,
         run.hold_decel_mps2,
+        sim.time(),
     );
     let ended = loop {
         if shutdown.is_requested() {
