@@ -573,6 +573,11 @@ class Hostile:
         self.writer.write(sample)
         self.sent += 1
 
+    def matched(self) -> int:
+        """Readers matched with the writer now (this process's listener included): a sample
+        written before a node's reader has matched is not delivered to it (volatile)."""
+        return len(self.writer.get_matched_subscriptions())
+
     def close(self) -> None:
         """Deletes the participant and its writer now (Cyclone's Python binding deletes an
         entity when it is collected; a failed test's traceback would keep this one alive, and
@@ -596,6 +601,14 @@ def hostile() -> Any:
     yield make
     for h in made:
         h.close()
+
+
+def recorded_statuses(bag: Path, name: str) -> list[Any]:
+    """Every `/diagnostics` status `name` in the bag (the recorder's complete record of what
+    the node reported: the counters do not depend on this participant's own reception)."""
+    files = sorted(bag.glob("*.mcap")) if bag.is_dir() else [bag]
+    return [st for f in files for m in read_ros2_messages(str(f), topics=["/diagnostics"])
+            for st in m.ros_msg.status if st.name == name]
 
 
 def seen_counts(r: Run) -> dict[str, Any]:
@@ -637,6 +650,10 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path, hostile: Any) -> 
         ctx["marks"]["hostile_end"] = time.time_ns()
 
     def send_for_3_s() -> None:
+        # The planner, the recorder and this process's listener (at most 1 s).
+        t_match = time.monotonic() + 1.0
+        while foreign.matched() < 3 and time.monotonic() < t_match:
+            time.sleep(0.01)
         t_end = time.monotonic() + 3.0
         while time.monotonic() < t_end:
             if clocks:
@@ -684,7 +701,8 @@ def test_one_far_future_stamp_on_surroundings(tmp_path: Path, hostile: Any) -> N
     def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
         if topic != "perception/surroundings" or "future" in ctx["marks"]:
             return
-        if sec(s.header.stamp) < WARM_UP_S + 2.0:
+        # risk_assessment, planner, controller, recorder and this process's listener.
+        if sec(s.header.stamp) < WARM_UP_S + 2.0 or foreign.matched() < 5:
             return
         ctx["marks"]["future"] = time.time_ns()
         far = Header(stamp=Time(sec=s.header.stamp.sec + 1000, nanosec=s.header.stamp.nanosec),
@@ -692,13 +710,13 @@ def test_one_far_future_stamp_on_surroundings(tmp_path: Path, hostile: Any) -> N
         foreign.send(dataclasses.replace(s, header=far))
 
     r = run_suite(tmp_path, hooks=[hook])
-    assert "future" in r.marks, seen_counts(r)
+    assert "future" in r.marks, (seen_counts(r), foreign.matched())
     assert_safe_end(r)
     assert_no_maneuver_on_late_data(r)
-    # Counted by the readers the test sees report (the controller's rejection shows below:
-    # no command carries the far stamp).
-    for node in ("risk_assessment", "planner"):
-        counted = [int(values(st).get("future", "0")) for _, st in statuses(r, f"{node}: inputs")]
+    # Counted by every reader, as each reported it (recorded /diagnostics).
+    for node in ("risk_assessment", "planner", "controller"):
+        counted = [int(values(st).get("future", "0"))
+                   for st in recorded_statuses(r.bags[0], f"{node}: inputs")]
         assert counted and max(counted) >= 1, (node, counted[-3:])
     # Nothing stamped in the far future came out of any node.
     for topic in ("risk/merge", "planner/state", "control/command"):
@@ -716,14 +734,18 @@ def test_one_far_future_clock(tmp_path: Path, hostile: Any) -> None:
     def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
         if topic != "clock" or "future" in ctx["marks"] or sec(s.clock) < WARM_UP_S + 2.0:
             return
+        # perception, risk_assessment, planner, controller, recorder and the listener.
+        if foreign.matched() < 6:
+            return
         ctx["marks"]["future"] = time.time_ns()
         foreign.send(clock_t(clock=Time(sec=s.clock.sec + 1000, nanosec=s.clock.nanosec)))
 
     r = run_suite(tmp_path, "--perception", "sensors", hooks=[hook])
-    assert "future" in r.marks, seen_counts(r)
+    assert "future" in r.marks, (seen_counts(r), foreign.matched())
     assert_safe_end(r)
     assert_no_maneuver_on_late_data(r)
-    counted = [int(values(st).get("future", "0")) for _, st in statuses(r, "perception: inputs")]
+    counted = [int(values(st).get("future", "0"))
+               for st in recorded_statuses(r.bags[0], "perception: inputs")]
     assert counted and max(counted) >= 1, counted[-3:]
     for topic in ("perception/surroundings", "risk/merge", "planner/state", "control/command"):
         far = [m for _, m in r.seen.of(topic) if m.header.stamp.sec > WARM_UP_S + 600]
