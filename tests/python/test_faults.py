@@ -554,9 +554,21 @@ def test_surroundings_delayed_500_ms(tmp_path: Path) -> None:
 
 class Hostile:
     """A foreign DDS writer of `topic` in the suite's domain, for the hostile-publisher
-    tests; `send(sample)` writes one sample."""
+    tests; `send(sample)` writes one sample. The participant is created on first use, when
+    the tests call it from a hook, i.e. once the nodes are running: its announcement then
+    reaches every node at once (created before them, it relied on Cyclone's periodic
+    announcement, 30 s apart, for the nodes that missed its first one, and in two full runs
+    some nodes never matched it within the run)."""
 
     def __init__(self, topic: str, type_name: str) -> None:
+        self.topic, self.type_name = topic, type_name
+        self.dp: Any = None
+        self.writer: Any = None
+        self.sent = 0
+
+    def _open(self) -> None:
+        if self.dp is not None:
+            return
         from cyclonedds.core import Policy, Qos
         from cyclonedds.domain import DomainParticipant
         from cyclonedds.pub import DataWriter
@@ -566,16 +578,18 @@ class Hostile:
         qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)),
                   Policy.Durability.Volatile, Policy.History.KeepLast(10), dds.XCDR1)
         self.dp = DomainParticipant(suite.DOMAIN_ID)
-        self.writer = DataWriter(self.dp, Topic(self.dp, topic, dds.TYPES[type_name]), qos=qos)
-        self.sent = 0
+        t = Topic(self.dp, self.topic, dds.TYPES[self.type_name])
+        self.writer = DataWriter(self.dp, t, qos=qos)
 
     def send(self, sample: Any) -> None:
+        self._open()
         self.writer.write(sample)
         self.sent += 1
 
     def matched(self) -> int:
         """Readers matched with the writer now (this process's listener included): a sample
         written before a node's reader has matched is not delivered to it (volatile)."""
+        self._open()
         return len(self.writer.get_matched_subscriptions())
 
     def close(self) -> None:
@@ -650,8 +664,8 @@ def test_hostile_merge_risk_with_threshold_one(tmp_path: Path, hostile: Any) -> 
         ctx["marks"]["hostile_end"] = time.time_ns()
 
     def send_for_3_s() -> None:
-        # The planner, the recorder and this process's listener (at most 1 s).
-        t_match = time.monotonic() + 1.0
+        # The planner, the recorder and this process's listener (at most 2 s).
+        t_match = time.monotonic() + 2.0
         while foreign.matched() < 3 and time.monotonic() < t_match:
             time.sleep(0.01)
         t_end = time.monotonic() + 3.0
@@ -710,7 +724,7 @@ def test_one_far_future_stamp_on_surroundings(tmp_path: Path, hostile: Any) -> N
         foreign.send(dataclasses.replace(s, header=far))
 
     r = run_suite(tmp_path, hooks=[hook])
-    assert "future" in r.marks, (seen_counts(r), foreign.matched())
+    assert "future" in r.marks, (seen_counts(r), foreign.sent)
     assert_safe_end(r)
     assert_no_maneuver_on_late_data(r)
     # Counted by every reader, as each reported it (recorded /diagnostics).
@@ -734,14 +748,15 @@ def test_one_far_future_clock(tmp_path: Path, hostile: Any) -> None:
     def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
         if topic != "clock" or "future" in ctx["marks"] or sec(s.clock) < WARM_UP_S + 2.0:
             return
-        # perception, risk_assessment, planner, controller, recorder and the listener.
-        if foreign.matched() < 6:
+        # perception (its cycle's /clock reader and its node clock's), risk_assessment,
+        # planner, controller, recorder and the listener.
+        if foreign.matched() < 7:
             return
         ctx["marks"]["future"] = time.time_ns()
         foreign.send(clock_t(clock=Time(sec=s.clock.sec + 1000, nanosec=s.clock.nanosec)))
 
     r = run_suite(tmp_path, "--perception", "sensors", hooks=[hook])
-    assert "future" in r.marks, (seen_counts(r), foreign.matched())
+    assert "future" in r.marks, (seen_counts(r), foreign.sent)
     assert_safe_end(r)
     assert_no_maneuver_on_late_data(r)
     counted = [int(values(st).get("future", "0"))
