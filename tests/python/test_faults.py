@@ -14,7 +14,7 @@ time at 50 Hz, recorded to MCAP, while a fault is injected for real:
   the lane, braking, judging the planner's silence by its own clock);
 - perception's output goes nowhere, so no command ever comes (sim_bridge must hold the AV);
 - the surroundings are delayed 0.5 s, `/clock` stops for 3 s, a hostile `/risk/merge` says
-  threshold 1.0, one Surroundings and one `/clock` come stamped 1000 s ahead (issue 17: see
+  threshold 1.0, one Surroundings and three lone `/clock` spikes come stamped 1000 s ahead (issue 17: see
   the section below, whose oracle is this participant's own receipt times).
 
 Each test asserts, from what a Cyclone DDS participant saw on the wire (independent of the
@@ -739,20 +739,27 @@ def test_one_far_future_stamp_on_surroundings(tmp_path: Path, hostile: Any) -> N
 
 
 def test_one_far_future_clock(tmp_path: Path, hostile: Any) -> None:
-    """One /clock 1000 s ahead from a foreign publisher, 2 s into a sensors-mode run: no
-    node's clock follows the spike (it is held back until a second sample would confirm
-    it), perception runs no cycle on it, and the run goes on to its merge."""
+    """A /clock 1000 s ahead from a foreign publisher, 2 s into a sensors-mode run, sent
+    three times 0.2 s apart (each spike alone: ten genuine samples lie between two, and
+    perception reads /clock best effort in real time, so a single sample may be lost on the
+    way): no node's clock follows a spike (it is held back until a second sample would
+    confirm it, and the genuine next one discards it), perception runs no cycle on it, and
+    the run goes on to its merge."""
     foreign = hostile("rt/clock", "rosgraph_msgs/Clock")
     clock_t, Time = dds.TYPES["rosgraph_msgs/Clock"], dds.TYPES["builtin_interfaces/Time"]
+    spikes: list[int] = []
 
     def hook(topic: str, s: Any, ctx: dict[str, Any]) -> None:
-        if topic != "clock" or "future" in ctx["marks"] or sec(s.clock) < WARM_UP_S + 2.0:
+        if topic != "clock" or len(spikes) >= 3 or sec(s.clock) < WARM_UP_S + 2.0:
+            return
+        if spikes and time.monotonic_ns() - spikes[-1] < 200_000_000:
             return
         # perception (its cycle's /clock reader and its node clock's), risk_assessment,
         # planner, controller, recorder and the listener.
         if foreign.matched() < 7:
             return
         ctx["marks"]["future"] = time.time_ns()
+        spikes.append(time.monotonic_ns())
         foreign.send(clock_t(clock=Time(sec=s.clock.sec + 1000, nanosec=s.clock.nanosec)))
 
     r = run_suite(tmp_path, "--perception", "sensors", hooks=[hook])
