@@ -520,6 +520,19 @@ def check_bare_with_rosbags(path: Path) -> Counter:
     return counts
 
 
+def stamps_of(bag: Path, topic: str) -> list[int]:
+    """The header stamps (ns) of `topic`'s messages in the bag, in log order (/clock: its
+    clock field)."""
+    from mcap_ros2.reader import read_ros2_messages
+    files = sorted(bag.glob('*.mcap')) if bag.is_dir() else [bag]
+    out = []
+    for f in files:
+        for m in read_ros2_messages(str(f), topics=[topic]):
+            t = m.ros_msg.clock if topic == '/clock' else m.ros_msg.header.stamp
+            out.append(t.sec * 1_000_000_000 + t.nanosec)
+    return out
+
+
 def trailing_holds(bag: Path) -> int:
     """The /control/command messages after the last step's own: stamped like the last one,
     straight wheels, braking at the controller's fail-safe deceleration."""
@@ -534,27 +547,52 @@ def trailing_holds(bag: Path) -> int:
     return len(holds)
 
 
+# In real time the launcher stops every node (SIGINT) as soon as sim_bridge has ended, while
+# the last step's messages may still be on their way down the pipeline (perception → risk →
+# planner → controller, each on its own schedule): a node may be stopped before it answered
+# the last step or two. That is the end of the run, not a loss; a message missing anywhere
+# else is. The cut allowed, in sim time:
+REALTIME_TAIL_S = 0.25
+
+
+def assert_every_step_in_order(bag: Path, topic: str, clock: list[int]) -> None:
+    """Real time: `topic`'s distinct stamps, in log order, are the sim steps from the first
+    one on with none missing (the trailing fail-safe holds of the controller aside), cut at
+    most REALTIME_TAIL_S before the last step."""
+    stamps = stamps_of(bag, topic)
+    if topic == '/control/command':
+        stamps = stamps[:len(stamps) - trailing_holds(bag)]
+    assert stamps == clock[:len(stamps)], (topic, len(stamps), len(clock))
+    cut_s = (clock[-1] - stamps[-1]) / 1e9
+    assert cut_s <= REALTIME_TAIL_S, (topic, cut_s, len(stamps), len(clock))
+
+
 def assert_nothing_lost(report: dict, summary: dict) -> None:
     """Recorder counts against what the suite published (see PER_STEP) and against the DDS
-    writers' own sequence numbers (every writer's samples 1..last, none missing)."""
+    writers' own sequence numbers (every writer's samples 1..last, none missing). In real
+    time, per step: every step in order up to the end of the run (see REALTIME_TAIL_S)."""
     steps, events, resends = summary['steps'], summary['events'], summary['resends']
     counts, writers = report['counts'], report['writers']
     assert report['gaps'] == 0, writers
     for topic, spans in writers.items():
         for w in spans:
             assert w['gaps'] == 0, (topic, w)
+    realtime = summary['clock_mode'] == 'realtime'
+    bag = Path(report['bag'])
+    clock = stamps_of(bag, '/clock') if realtime else []
+    if realtime:
+        # sim_bridge's own topics: every step, 0..=steps, none cut.
+        assert len(clock) == steps + 1 and clock == sorted(set(clock)), (len(clock), steps)
     for topic in PER_STEP:
         n = counts[topic]
-        per_step = n
-        if topic == '/control/command' and summary['clock_mode'] == 'realtime':
-            # Once sim_bridge has stopped, the controller sees its perception go silent (by
-            # the monotonic clock) and publishes its hold command until it is stopped too:
-            # those trail the run, stamped with the last sim time (its /clock stopped).
-            per_step -= trailing_holds(Path(report['bag']))
-        if resends == 0:
-            assert per_step == steps + 1, (topic, per_step, n, steps)
+        if realtime:
+            assert_every_step_in_order(bag, topic, clock)
+            if topic in ('/clock', '/sim/ground_truth'):
+                assert n == steps + 1, (topic, n, steps)
+        elif resends == 0:
+            assert n == steps + 1, (topic, n, steps)
         else:
-            assert steps + 1 <= per_step <= steps + 1 + resends, (topic, per_step, steps, resends)
+            assert steps + 1 <= n <= steps + 1 + resends, (topic, n, steps, resends)
         [w] = writers[topic]
         assert (w['first'], w['last'], w['received']) == (1, n, n), (topic, w)
     assert counts['/planner/events'] == events
