@@ -21,6 +21,11 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 step "cargo build (all binaries, used by the Python tests)"
 cargo build --workspace --bins --examples --quiet
 
+step "cargo check for ROS 2 Humble (--no-default-features --features humble)"
+# The whole workspace for Humble: riskmerge_ros checks at compile time that ros2-client was
+# built for the distribution its feature names (no crate turned on Jazzy beside it).
+cargo check --workspace --bins --no-default-features --features humble --quiet
+
 target_dir="${CARGO_TARGET_DIR:-$root/target}"
 step "cargo test"
 cargo test --workspace --quiet 2>&1 | tee "$target_dir/cargo-test.log"

@@ -100,6 +100,11 @@ pub fn render(h: &NodeHelp) -> String {
     let _ = writeln!(out, "{}: {}\n", h.name, h.summary);
     let _ = writeln!(
         out,
+        "Built for ROS 2 {} (cargo feature; `--no-default-features --features humble` for Humble).\n",
+        riskmerge_ros::ros_distro()
+    );
+    let _ = writeln!(
+        out,
         "Usage: {} [--help] [--ros-args [-p KEY:=VALUE]... [--params-file FILE]... \
          [-r FROM:=TO]... [-r __node:=NAME] [-r __ns:=NS] [--log-level LEVEL]]\n",
         h.name

@@ -64,6 +64,38 @@
 
 #![warn(missing_docs)]
 
+#[cfg(all(feature = "humble", feature = "jazzy"))]
+compile_error!(
+    "riskmerge_ros: the features `humble` and `jazzy` exclude each other (one ROS 2 \
+     distribution per build): build for Humble with `--no-default-features --features humble`"
+);
+// ros2-client's distro features are additive (each enables the older ones, the newest wins):
+// a crate of the build that turned on a newer one than the feature named here would make the
+// build speak that one. Checked when compiling, so `cargo check` of a Humble build proves it.
+#[cfg(feature = "humble")]
+const _: () = assert!(
+    matches!(
+        ros2_client::COMPILED_ROS_DISTRO,
+        ros2_client::RosDistro::Humble
+    ),
+    "feature `humble`, but ros2-client was built for a newer distribution (a crate of the build enables ros2-client's default features or a newer distro feature)"
+);
+#[cfg(feature = "jazzy")]
+const _: () = assert!(
+    matches!(
+        ros2_client::COMPILED_ROS_DISTRO,
+        ros2_client::RosDistro::Jazzy
+    ),
+    "feature `jazzy`, but ros2-client was built for another distribution"
+);
+
+/// The ROS 2 distribution this build speaks to (the `jazzy` or `humble` feature), as
+/// ROS names it (`ROS_DISTRO`). A library built alone with neither (`default-features =
+/// false`, nothing forwarded) gets ros2-client's oldest, "galactic".
+pub fn ros_distro() -> &'static str {
+    ros2_client::COMPILED_ROS_DISTRO.as_str()
+}
+
 pub mod clock;
 pub mod diagnostics;
 pub mod env;
@@ -99,6 +131,21 @@ pub use setup::{NodeSetup, SetupError, setup_node};
 pub use shutdown::Shutdown;
 pub use throttle::Throttle;
 pub use time::RosTime;
+
+#[cfg(test)]
+mod distro {
+    /// The distribution ros2-client was built for is the one the feature names (no other
+    /// crate of the build turned on a newer one: ros2-client's distro features are additive).
+    #[test]
+    fn the_build_speaks_the_distribution_its_feature_names() {
+        let want = if cfg!(feature = "humble") {
+            "humble"
+        } else {
+            "jazzy"
+        };
+        assert_eq!(super::ros_distro(), want);
+    }
+}
 
 #[cfg(test)]
 mod thread_safety {
