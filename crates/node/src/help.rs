@@ -115,6 +115,8 @@ pub fn render(h: &NodeHelp) -> String {
         "Parameters: the shipped defaults below, then every --params-file (entries /**, the \
          node's name and its fully qualified name), then -p; an unknown key, a wrong type or \
          a value out of its range is an error naming the key and where it was set (exit 2). \
+         rclcpp's `qos_overrides./TOPIC.publisher|subscription.reliability|durability|history|depth` \
+         set the QoS of any topic below (its resolved name, after remapping). \
          Exit status: 0 after a normal stop (SIGINT/SIGTERM or the end of the run), 1 on a \
          run-time failure, 2 on bad arguments, parameters or environment.",
         WIDTH,

@@ -17,7 +17,7 @@ use riskmerge_params::{
     Checker, NodeConfig, Origin, ParamError, ParamFile, ParamSet, ParamValue, Range, RosArgs,
     from_params,
 };
-use riskmerge_ros::NodeHandle;
+use riskmerge_ros::{NodeHandle, QosOverrides};
 use serde::{Deserialize, Serialize};
 
 /// How simulated time advances.
@@ -98,6 +98,10 @@ pub struct Loaded<C, S = SuiteParams> {
     pub map: ParamSet,
     /// `use_sim_time`.
     pub use_sim_time: bool,
+    /// rclcpp's `qos_overrides.<topic>.publisher|subscription.<policy>` parameters: give
+    /// them to the node ([`riskmerge_ros::NodeHandle::set_qos_overrides`]) before it creates
+    /// its publishers and subscriptions.
+    pub qos_overrides: QosOverrides,
 }
 
 impl<C, S> Loaded<C, S> {
@@ -237,6 +241,7 @@ fn split<C: NodeConfig, S: NodeConfig>(
     fqn: &str,
     mut set: ParamSet,
 ) -> Result<Loaded<C, S>, ParamError> {
+    let qos_overrides = QosOverrides::take_from(&mut set, fqn)?;
     let suite_set = take_group(&mut set, SUITE_GROUP);
     let map = take_group_prefixed(&mut set, MAP_GROUP);
     let use_sim_time = match set.remove("use_sim_time") {
@@ -260,6 +265,7 @@ fn split<C: NodeConfig, S: NodeConfig>(
         suite,
         map,
         use_sim_time,
+        qos_overrides,
     })
 }
 

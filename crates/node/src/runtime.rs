@@ -56,12 +56,28 @@ pub struct Runtime {
     bad_inputs: (u64, Option<Instant>),
 }
 
+/// Logs a warning for each `qos_overrides.<topic>.<endpoint>` no publisher or subscription
+/// of `node` has used: it names a topic the node does not have (call once every endpoint is
+/// created; [`Runtime::new`] does).
+pub fn warn_unused_qos_overrides(node: &NodeHandle) {
+    for key in node.unused_qos_overrides() {
+        log::warn!(
+            "{key}.*: {} has no such endpoint (the override names the resolved topic, after remapping); ignored",
+            node.fully_qualified_name()
+        );
+    }
+}
+
 impl Runtime {
     /// The runtime of `node`.
     pub fn new(node: &mut NodeHandle, use_sim_time: bool) -> Result<Self, RosError> {
+        let clock = Clock::from_use_sim_time(node, use_sim_time)?;
+        let diagnostics = Diagnostics::new(node)?;
+        // The node's last endpoints: a QoS override still unused names no topic it has.
+        warn_unused_qos_overrides(node);
         Ok(Runtime {
-            clock: Clock::from_use_sim_time(node, use_sim_time)?,
-            diagnostics: Diagnostics::new(node)?,
+            clock,
+            diagnostics,
             throttle: Throttle::new(Duration::from_secs(1)),
             counters: Counters::default(),
             target: node.name().to_owned(),

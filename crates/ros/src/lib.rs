@@ -10,7 +10,8 @@
 //!   `ROS_STATIC_PEERS` -> [`RosEnv`]; [`participant`] turns it into a DDS participant
 //!   restricted to loopback unless the range says otherwise.
 //! - [`names`]: topic name expansion and `-r from:=to` remapping.
-//! - [`qos`]: documented QoS presets.
+//! - [`qos`]: documented QoS presets; [`qos_overrides`]: rclcpp's `qos_overrides.<topic>.…`
+//!   parameters, applied to every publisher and subscription of a node.
 //! - [`shutdown`]: SIGINT/SIGTERM -> a flag and a future.
 //! - [`logging`] and [`throttle`]: a `log` backend to stderr and `/rosout`, rate-limited WARN.
 //! - [`time`]: [`RosTime`]; [`clock`]: `/clock` publisher, [`SimClock`], [`Clock`]
@@ -107,6 +108,7 @@ pub mod node;
 pub mod participant;
 pub mod pubsub;
 pub mod qos;
+pub mod qos_overrides;
 pub mod rate;
 pub mod raw;
 pub mod rosout;
@@ -123,6 +125,7 @@ pub use names::{NameError, RemapRule, Remapper, remap_rules};
 pub use node::{NodeHandle, RosContext};
 pub use participant::{ParticipantError, create_context};
 pub use pubsub::{RosPublisher, RosSubscription};
+pub use qos_overrides::QosOverrides;
 pub use rate::{Rate, Tick};
 pub use raw::{RawCdr, RawPublisher, RawSubscription};
 pub use ros2_client::{MessageInfo, QosProfile};

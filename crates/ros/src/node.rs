@@ -15,6 +15,7 @@ use crate::error::RosError;
 use crate::names::{RemapRule, Remapper, dds_topic_name};
 use crate::participant::create_context;
 use crate::pubsub::{RosPublisher, RosSubscription};
+use crate::qos_overrides::{Endpoint, QosOverrides};
 use crate::shutdown::Shutdown;
 
 /// The process's DDS participant and the topic types used on it.
@@ -92,6 +93,7 @@ pub struct NodeHandle {
     // Field order is drop order: the node before the participant it belongs to.
     node: ros2_client::Node,
     remapper: Remapper,
+    qos_overrides: QosOverrides,
     context: RosContext,
 }
 
@@ -126,6 +128,7 @@ impl NodeHandle {
         Ok(Self {
             node,
             remapper,
+            qos_overrides: QosOverrides::none(),
             context: context.clone(),
         })
     }
@@ -162,6 +165,29 @@ impl NodeHandle {
         &self.node
     }
 
+    /// Sets the node's QoS override parameters (see [`crate::qos_overrides`]): every
+    /// publisher and subscription created from now on gets them for its resolved topic.
+    pub fn set_qos_overrides(&mut self, overrides: QosOverrides) {
+        self.qos_overrides = overrides;
+    }
+
+    /// The QoS overrides no publisher or subscription of this node has used (a warning:
+    /// they name a topic the node does not have, or have not created yet).
+    pub fn unused_qos_overrides(&self) -> Vec<String> {
+        self.qos_overrides.unused()
+    }
+
+    /// `qos` with the node's overrides for `endpoint` of `topic` (expanded and remapped).
+    pub(crate) fn qos_for(
+        &self,
+        topic: &str,
+        endpoint: Endpoint,
+        qos: QosProfile,
+    ) -> Result<QosProfile, RosError> {
+        let resolved = self.resolve_topic(topic)?;
+        Ok(self.qos_overrides.apply(&resolved, endpoint, qos))
+    }
+
     /// Expands and remaps a topic name.
     pub fn resolve_topic(&self, topic: &str) -> Result<String, RosError> {
         Ok(self.remapper.resolve(topic)?)
@@ -192,7 +218,8 @@ impl NodeHandle {
         Ok((resolved, dds_topic))
     }
 
-    /// A publisher of `T` on `topic` (expanded and remapped) with `qos` (see [`crate::qos`]).
+    /// A publisher of `T` on `topic` (expanded and remapped) with `qos` (see [`crate::qos`]),
+    /// or its `qos_overrides` ([`NodeHandle::set_qos_overrides`]).
     pub fn publisher<T>(
         &mut self,
         topic: &str,
@@ -201,6 +228,7 @@ impl NodeHandle {
     where
         T: RosMessage + Serialize,
     {
+        let qos = self.qos_for(topic, Endpoint::Publisher, qos)?;
         let (resolved, dds_topic) = self.topic_for::<T>(topic, &qos)?;
         let inner = self
             .node
@@ -218,7 +246,8 @@ impl NodeHandle {
         Ok(RosPublisher::new(inner, resolved))
     }
 
-    /// A subscription to `T` on `topic` (expanded and remapped) with `qos`.
+    /// A subscription to `T` on `topic` (expanded and remapped) with `qos`, or its
+    /// `qos_overrides`.
     pub fn subscription<T>(
         &mut self,
         topic: &str,
@@ -227,6 +256,7 @@ impl NodeHandle {
     where
         T: RosMessage + DeserializeOwned + 'static,
     {
+        let qos = self.qos_for(topic, Endpoint::Subscription, qos)?;
         let (resolved, dds_topic) = self.topic_for::<T>(topic, &qos)?;
         let inner = self
             .node

@@ -202,6 +202,7 @@ impl NodeHandle {
         ros_type: &str,
         qos: QosProfile,
     ) -> Result<RawSubscription, RosError> {
+        let qos = self.qos_for(topic, crate::qos_overrides::Endpoint::Subscription, qos)?;
         let (resolved, type_name, dds_topic) = self.raw_topic(topic, ros_type, &qos)?;
         let err = |e: rustdds::dds::CreateError| RosError::Create {
             what: "subscription",
@@ -232,6 +233,7 @@ impl NodeHandle {
         ros_type: &str,
         qos: QosProfile,
     ) -> Result<RawPublisher, RosError> {
+        let qos = self.qos_for(topic, crate::qos_overrides::Endpoint::Publisher, qos)?;
         let (resolved, type_name, dds_topic) = self.raw_topic(topic, ros_type, &qos)?;
         let err = |e: rustdds::dds::CreateError| RosError::Create {
             what: "publisher",

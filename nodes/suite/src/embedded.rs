@@ -29,6 +29,8 @@ pub fn load_embedded<C: NodeConfig>(
     // The shared keys may reach this node through `/**`.
     let _ = take_group(&mut set, SUITE_GROUP);
     let _ = take_group(&mut set, MAP_GROUP);
+    // QoS overrides are the host node's (it creates the endpoints), not the embedded one's.
+    set.remove_group(riskmerge_ros::qos_overrides::GROUP);
     set.remove("use_sim_time");
     from_params::<C>(&set)
 }

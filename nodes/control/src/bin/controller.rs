@@ -161,6 +161,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let fqn = ns.node.fully_qualified_name();
     let (text, text_name) = shipped_defaults::<ControllerConfig>()?;
     let loaded = load::<ControllerConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
+    ns.node.set_qos_overrides(loaded.qos_overrides.clone());
     let map = loaded.map(&fqn)?;
     let stage =
         ControllerStage::new(&loaded.config, &map).map_err(|e| NodeError::stage_config(NAME, e))?;

@@ -134,6 +134,7 @@ impl Node for PerceptionNode {
 fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let (text, text_name) = shipped_defaults::<PerceptionConfig>()?;
     let loaded = load::<PerceptionConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
+    ns.node.set_qos_overrides(loaded.qos_overrides.clone());
     let map = loaded.map(&ns.node.fully_qualified_name())?;
     let cfg = loaded.config;
     let target_lane = cfg.target_lane;

@@ -181,6 +181,7 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         (&text, &text_name),
     )?;
     let cfg = loaded.config;
+    ns.node.set_qos_overrides(loaded.qos_overrides.clone());
     check_gaps(&cfg, &ns.ros_args, &fqn)?;
     let stage =
         PlannerStage::new(cfg, own.stage_config()).map_err(|e| NodeError::stage_config(NAME, e))?;

@@ -97,11 +97,13 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
     )?;
     let cfg = loaded.config;
+    ns.node.set_qos_overrides(loaded.qos_overrides.clone());
     let node = &mut ns.node;
     let input = node.raw_subscription(&cfg.input_topic, &cfg.msg_type, topics::pipeline())?;
     let output = node.raw_publisher(&cfg.output_topic, &cfg.msg_type, topics::pipeline())?;
     let clock = Clock::from_use_sim_time(node, loaded.use_sim_time)?;
     let mut diagnostics = Diagnostics::new(node)?;
+    riskmerge_node::runtime::warn_unused_qos_overrides(node);
     let mut relay = FaultRelay::new(&cfg);
     let mut out = Out {
         publisher: &output,

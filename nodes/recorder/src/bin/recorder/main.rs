@@ -98,11 +98,16 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     }
     let fqn = setup.node.fully_qualified_name();
+    // Its readers follow the writers' offers; `qos_overrides.<topic>.subscription.*` sets
+    // a topic's reader outright.
     let config = match setup
         .ros_args
         .params_for(&fqn, "recorder", "family")
-        .and_then(RecorderConfig::from_sets)
-    {
+        .and_then(|mut set| {
+            let overrides = riskmerge_ros::QosOverrides::take_from(&mut set, &fqn)?;
+            setup.node.set_qos_overrides(overrides);
+            RecorderConfig::from_sets(set)
+        }) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("recorder: {e}");

@@ -106,6 +106,7 @@ fn run(
     let suite = &setup.suite;
     let run = &setup.run;
     let spec = setup.spec();
+    node.set_qos_overrides(setup.qos_overrides.clone());
     // The road is the map the nodes were given (`map.*`), else the scenario's shipped map.
     let map = setup.map.clone().unwrap_or_else(|| setup.sim.kind.map());
     let mut sim = open_backend(
@@ -148,6 +149,7 @@ fn run(
         node.name().to_owned(),
     );
     let mut diagnostics = Diagnostics::new(node)?;
+    riskmerge_node::runtime::warn_unused_qos_overrides(node);
     let mut monitor = RunMonitor::new(spec, &run.monitor, setup.sim.dt, &mission);
     let mut source = GroundTruth;
     let mut ticker = Ticker::new(Duration::from_millis(20));

@@ -35,6 +35,8 @@ pub struct Setup {
     pub sensors: SensorsConfig,
     /// The map the other nodes were given, if any.
     pub map: Option<MapConfig>,
+    /// rclcpp's `qos_overrides.*` for sim_bridge's publishers and subscriptions.
+    pub qos_overrides: riskmerge_ros::QosOverrides,
 }
 
 impl Setup {
@@ -89,6 +91,7 @@ pub fn configure_for(fqn: &str, name: &str, ros_args: &RosArgs) -> Result<Setup,
         (&text, &text_name),
         ScenarioConfig::TAG_KEY,
     )?;
+    let qos_overrides = riskmerge_ros::QosOverrides::take_from(&mut set, fqn)?;
     let suite = from_params::<SuiteParams>(&take_group(&mut set, "suite"))?;
     // use_sim_time: sim_bridge is the clock; it reads no time but its simulation's.
     set.remove("use_sim_time");
@@ -112,6 +115,7 @@ pub fn configure_for(fqn: &str, name: &str, ros_args: &RosArgs) -> Result<Setup,
         run,
         sensors,
         map,
+        qos_overrides,
     };
     Ok(setup)
 }
