@@ -28,6 +28,7 @@
   (sensor_seed), clock (clock_mode), perception, backend, duration, warm-up (warm_up), timeout,
   no-record (record:=false), bag-dir, bag-name, bag-form (bag_dir, bag_name, bag_form), log-dir
   (log_dir: node logs NODE.out / NODE.log and the pids file, as lane_change.sh writes them), domain,
+  namespace,
   rt-priority (rt_priority), respawn, respawn-delay, respawn-limit (respawn, respawn_delay,
   respawn_limit: the same back-off as lane_change.sh on Humble and Jazzy alike, not launch's own
   respawn), node-args NODE "ARGS" (NODE_args:="ARGS", e.g. risk_assessment_args), fault "ARGS"
@@ -57,6 +58,7 @@
   <arg name="bag_form" default="" description="directory (NAME/NAME_0.mcap + metadata.yaml, default) | file (NAME.mcap)"/>
   <arg name="log_dir" default="" description="node logs and pids (default: a new directory under TMPDIR or /tmp)"/>
   <arg name="domain" default="" description="ROS_DOMAIN_ID of the nodes (default: the environment's)"/>
+  <arg name="namespace" default="" description="run the whole suite in this namespace (/av1): every node -r __ns:=NS, its /clock remapped to NS/clock"/>
   <arg name="rt_priority" default="10" description="realtime clock: SCHED_FIFO priority of the nodes, sim_bridge one above (0: normal scheduler)"/>
   <arg name="respawn" default="false" description="restart a node (not sim_bridge) that exits before the run ends"/>
   <arg name="respawn_delay" default="1" description="wait before the first restart of a node, s; each further one waits twice as long, at most 30 s"/>
@@ -91,6 +93,7 @@
     <arg name="bag_form" value="$(var bag_form)"/>
     <arg name="log_dir" value="$(var log_dir)"/>
     <arg name="domain" value="$(var domain)"/>
+    <arg name="namespace" value="$(var namespace)"/>
     <arg name="rt_priority" value="$(var rt_priority)"/>
     <arg name="respawn" value="$(var respawn)"/>
     <arg name="respawn_delay" value="$(var respawn_delay)"/>

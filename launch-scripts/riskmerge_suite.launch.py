@@ -23,6 +23,7 @@ run_suite.sh's `read -r -a` does.
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -39,7 +40,7 @@ from launch.event_handlers import OnProcessExit, OnProcessIO, OnProcessStart, On
 ARGUMENTS = [
     'scenario', 'root', 'bin_dir', 'condition', 'strategy', 'seed', 'sensor_seed', 'clock_mode',
     'perception', 'backend', 'duration', 'warm_up', 'timeout', 'record', 'bag_dir', 'bag_name',
-    'bag_form', 'log_dir', 'domain', 'rt_priority', 'respawn', 'respawn_delay', 'respawn_limit',
+    'bag_form', 'log_dir', 'domain', 'namespace', 'rt_priority', 'respawn', 'respawn_delay', 'respawn_limit',
     'gaps_file', 'fault', 'output',
     'sim_bridge_args', 'perception_args', 'risk_assessment_args', 'planner_args',
     'controller_args', 'recorder_args',
@@ -127,6 +128,10 @@ class Suite:
         self.clock = cfg['clock_mode']
         if self.clock not in ('lockstep', 'realtime'):
             raise ValueError('launch argument clock_mode must be lockstep or realtime')
+        self.namespace = cfg['namespace']
+        if self.namespace and not re.fullmatch(r'(/[A-Za-z_][A-Za-z0-9_]*)+', self.namespace):
+            raise ValueError('launch argument namespace must be a ROS namespace like /av1 '
+                             f'(got {self.namespace!r})')
         self.backend = cfg['backend']
         if self.backend not in ('builtin', 'sumo'):
             raise ValueError('launch argument backend must be builtin or sumo')
@@ -213,8 +218,12 @@ class Suite:
                                                        'lane_change', '3')
             strategy_key = 'lane_change.strategy'
             lanes = ['-p', 'lane_change.origin_lane:=2', '-p', 'lane_change.target_lane:=3']
+        # The whole suite in a namespace: every node's own relative names move, and its
+        # /clock is its own simulator's (merge.sh --namespace passes the same).
+        ns = (['-r', f'__ns:={self.namespace}', '-r', f'/clock:={self.namespace}/clock']
+              if self.namespace else [])
         common = ['--ros-args', '--params-file', str(cfg / 'suite.param.yaml'),
-                  '-p', f'suite.clock_mode:={self.clock}']
+                  '-p', f'suite.clock_mode:={self.clock}', *ns]
         sim = ['--params-file', str(cfg / 'sim_bridge.param.yaml'), '--params-file', str(map_file),
                '-p', f'kind:={self.scenario}', '-p', f'condition:={c["condition"]}',
                '-p', f'strategy:={c["strategy"]}', '-p', f'seed:={c["seed"]}',
@@ -244,7 +253,7 @@ class Suite:
         for n in self.nodes:
             self.base_args[n] = common + own[n]
         rec = ['--ros-args', '--params-file', str(cfg / 'recorder.param.yaml'),
-               '-p', 'use_sim_time:=true']
+               '-p', 'use_sim_time:=true', *ns]
         for key, param in (('bag_dir', 'output_dir'), ('bag_name', 'bag_name'),
                            ('bag_form', 'form')):
             if c[key]:
@@ -253,7 +262,7 @@ class Suite:
         for i, fargs in enumerate(self.faults, 1):
             self.base_args[f'fault_injector_{i}'] = [
                 '--ros-args', '--params-file', str(cfg / 'suite.param.yaml'),
-                '-r', f'__node:=fault_injector_{i}', *fargs]
+                '-r', f'__node:=fault_injector_{i}', *ns, *fargs]
 
     def process(self, name: str, args: List[str]) -> ExecuteProcess:
         exe = 'fault_injector' if name.startswith('fault_injector') else name

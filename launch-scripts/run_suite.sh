@@ -22,6 +22,11 @@
 #   --no-build          do not run cargo build
 #   --log-dir DIR       node logs (default: a new directory under ${TMPDIR:-/tmp})
 #   --domain N          ROS_DOMAIN_ID (default: the environment's, else 0)
+#   --namespace NS      run the whole suite in namespace NS (/av1): every node gets
+#                       -r __ns:=NS and its /clock remapped to NS/clock (its own simulator's
+#                       clock), so several suites share one domain; the recorder records NS's
+#                       topics only. --node-args/--fault names stay as given (absolute ones
+#                       are not moved)
 #   --rt-priority N     realtime clock: run every node SCHED_FIFO at priority N, sim_bridge
 #                       (the clock) at N+1 (default 10; 0 = the normal scheduler; needs
 #                       CAP_SYS_NICE or an rtprio limit)
@@ -49,13 +54,14 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 condition=near-congested strategy=risk seed=1 sensor_seed=1 clock=lockstep
 perception=ground-truth backend=builtin duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
 rec_args=()
+namespace=""
 rt_priority=10
 respawn=0 respawn_delay=1 respawn_limit=5
 declare -A node_args=()
 faults=()
 if [ "$scenario" = lane-change ]; then strategy=risk; fi
 
-usage() { sed -n '5,40p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '5,45p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "option $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -76,6 +82,7 @@ while [ $# -gt 0 ]; do
     --no-build) build=0; shift ;;
     --log-dir) need "$@"; log_dir=$2; shift 2 ;;
     --domain) need "$@"; export ROS_DOMAIN_ID=$2; shift 2 ;;
+    --namespace) need "$@"; namespace=$2; shift 2 ;;
     --rt-priority) need "$@"; rt_priority=$2; shift 2 ;;
     --respawn) respawn=1; shift ;;
     --respawn-delay) need "$@"; respawn_delay=$2; shift 2 ;;
@@ -89,6 +96,11 @@ while [ $# -gt 0 ]; do
 done
 case "$clock" in lockstep|realtime) ;; *) echo "--clock must be lockstep or realtime" >&2; exit 2 ;; esac
 case "$backend" in builtin|sumo) ;; *) echo "--backend must be builtin or sumo" >&2; exit 2 ;; esac
+if [ -n "$namespace" ]; then
+  # A ROS namespace: /name(/name)*, names of letters, digits and _ not starting with a digit.
+  [[ "$namespace" =~ ^(/[A-Za-z_][A-Za-z0-9_]*)+$ ]] \
+    || { echo "--namespace must be a ROS namespace like /av1 (got '$namespace')" >&2; exit 2; }
+fi
 
 target="${CARGO_TARGET_DIR:-$root/target}"
 bin="${RISKMERGE_BIN_DIR:-$target/debug}"
@@ -142,6 +154,9 @@ case "$scenario" in
   *) echo "unknown scenario $scenario" >&2; exit 2 ;;
 esac
 common=(--ros-args --params-file "$cfg/suite.param.yaml" -p "suite.clock_mode:=$clock")
+ns_args=()
+[ -n "$namespace" ] && ns_args=(-r "__ns:=$namespace" -r "/clock:=$namespace/clock")
+common+=("${ns_args[@]}")
 sim_args=(--params-file "$cfg/sim_bridge.param.yaml" --params-file "$map_file"
   -p "kind:=$scenario" -p "condition:=$condition" -p "strategy:=$strategy" -p "seed:=$seed"
   -p "sensor_seed:=$sensor_seed" -p "perception:=$perception" -p "record:=$record_flag"
@@ -255,12 +270,12 @@ respawn_node() {
 }
 if [ "$record" = 1 ]; then
   start recorder --ros-args --params-file "$root/config/recorder.param.yaml" -p use_sim_time:=true \
-    "${rec_args[@]}"
+    "${ns_args[@]}" "${rec_args[@]}"
 fi
 for i in "${!faults[@]}"; do
   read -r -a fargs <<<"${faults[$i]}"
   start "fault_injector_$((i + 1))" --ros-args --params-file "$root/config/suite.param.yaml" \
-    -r "__node:=fault_injector_$((i + 1))" "${fargs[@]}"
+    -r "__node:=fault_injector_$((i + 1))" "${ns_args[@]}" "${fargs[@]}"
 done
 for n in "${nodes[@]}"; do
   [ "$n" = sim_bridge ] && continue

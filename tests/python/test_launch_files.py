@@ -49,7 +49,9 @@ WALL_CLOCK = {'wall_s', 'real_time_factor'}
 MERGE = {'seed': '3', 'warm_up': '20', 'duration': '40', 'perception': 'sensors'}
 LANE_CHANGE = {'seed': '1', 'warm_up': '20', 'duration': '30'}
 SHELL_OPTION = {'seed': '--seed', 'warm_up': '--warm-up', 'duration': '--duration',
-                'perception': '--perception'}
+                'perception': '--perception', 'namespace': '--namespace'}
+# The merge with the whole suite in a namespace (launch argument namespace:=/av1).
+NAMESPACED = {**MERGE, 'perception': 'ground-truth', 'namespace': '/av1'}
 
 
 def env(tmp_path: Path) -> dict[str, str]:
@@ -165,6 +167,11 @@ def merge_sh(tmp_path_factory) -> dict[str, Any]:
 
 
 @pytest.fixture(scope='module')
+def namespaced_sh(tmp_path_factory) -> dict[str, Any]:
+    return run_shell('merge.sh', NAMESPACED, tmp_path_factory.mktemp('namespaced_sh'))
+
+
+@pytest.fixture(scope='module')
 def lane_change_sh(tmp_path_factory) -> dict[str, Any]:
     return run_shell('lane_change.sh', LANE_CHANGE, tmp_path_factory.mktemp('lane_change_sh'))
 
@@ -219,13 +226,26 @@ def check_like_shell(distro: str, launch_file: str, opts: dict[str, str], shell:
     assert set(counts) == set(theirs), set(counts) ^ set(theirs)
     stepped = set(counts) - {'/diagnostics', '/rosout'}
     assert {t: counts[t] for t in stepped} == {t: theirs[t] for t in stepped}, (counts, theirs)
-    assert counts['/clock'] >= got['steps'] and counts['/risk/merge'] > 0, counts
+    ns = opts.get('namespace', '')
+    assert counts[f'{ns}/clock'] >= got['steps'] and counts[f'{ns}/risk/merge'] > 0, counts
+    assert all(t.startswith(f'{ns}/') for t in counts), sorted(counts)
     assert line_of(p.stdout, 'logs: ') == str(log_dir)
 
 
 @pytest.mark.parametrize('distro', DISTROS)
 def test_merge_launch_equals_merge_sh(distro: str, ros2_launch, merge_sh, tmp_path: Path):
     check_like_shell(distro, 'merge.launch.xml', MERGE, merge_sh, tmp_path)
+
+
+@pytest.mark.parametrize('distro', DISTROS)
+def test_namespaced_merge_launch_equals_merge_sh(distro: str, ros2_launch, namespaced_sh,
+                                                 tmp_path: Path):
+    """namespace:=/av1 moves the whole suite as merge.sh --namespace /av1 does: the same
+    argv for every node (-r __ns:=/av1, /clock remapped), the same summary, a bag of /av1's
+    topics only."""
+    check_like_shell(distro, 'merge.launch.xml', NAMESPACED, namespaced_sh, tmp_path)
+    assert '-r' in argv_of(namespaced_sh['log_dir'], 'planner')
+    assert '__ns:=/av1' in argv_of(namespaced_sh['log_dir'], 'planner')
 
 
 @pytest.mark.parametrize('distro', DISTROS)

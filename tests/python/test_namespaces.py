@@ -93,7 +93,8 @@ def test_two_namespaced_suites_run_side_by_side_without_crosstalk(tmp_path: Path
                             .read_text().strip().splitlines()[-1])
         for topic, spans in report["writers"].items():
             assert topic.startswith(ns + "/"), (ns, topic)
-            assert len(spans) == 1 and spans[0]["gaps"] == 0, (ns, topic, spans)
+            # (A topic nothing was published on, /risk/lane_change in a merge, has none.)
+            assert len(spans) <= 1 and all(s["gaps"] == 0 for s in spans), (ns, topic, spans)
     # The two runs are different runs (so an answer taken from the other suite would have
     # changed a summary above).
     a, b = (suite.summary_of(outs[ns]) for ns in RUNS)

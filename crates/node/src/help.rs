@@ -41,9 +41,15 @@ impl TopicDoc {
         topic: &str,
         qos: QosProfile,
     ) -> Self {
+        // As resolved in the root namespace (a relative name moves with `__ns`).
+        let topic = if topic.starts_with('/') {
+            topic.to_owned()
+        } else {
+            format!("/{topic}")
+        };
         TopicDoc {
             direction,
-            topic: topic.to_owned(),
+            topic,
             type_name: M::TYPE_NAME.to_owned(),
             qos,
             when: None,
@@ -124,7 +130,11 @@ pub fn render(h: &NodeHelp) -> String {
     for n in &h.notes {
         wrap(&mut out, 2, n, WIDTH);
     }
-    let _ = writeln!(out, "\nTopics (remap any with -r FROM:=TO):");
+    let _ = writeln!(
+        out,
+        "\nTopics (remap any with -r FROM:=TO; shown in the root namespace: `-r __ns:=/av1` moves \
+         all but /clock, /diagnostics and /rosout to /av1/...):"
+    );
     let tw = h.topics.iter().map(|t| t.topic.len()).max().unwrap_or(0);
     let yw = h
         .topics

@@ -1,38 +1,44 @@
 //! Topic names of the suite (all remappable with `-r from:=to`) and their QoS.
+//!
+//! The pipeline's names are namespace-relative (`risk/merge`): in the root namespace they
+//! resolve to `/risk/merge`, and `-r __ns:=/av1` (or a launch file's namespace) moves a whole
+//! suite to `/av1/risk/merge`, so two suites share a ROS domain. `/clock`, `/diagnostics` and
+//! `/rosout` stay absolute, as in ROS 2 (remap `/clock` per suite when each has its own
+//! simulator: `launch-scripts/merge.sh --namespace` does).
 
 use riskmerge_ros::{QosProfile, qos};
 
 /// Ground truth traffic (`riskmerge_msgs/TrafficState`), for evaluation only.
-pub const GROUND_TRUTH: &str = "/sim/ground_truth";
+pub const GROUND_TRUTH: &str = "sim/ground_truth";
 /// Simulator events (`riskmerge_msgs/ManeuverEvent`: scenario start/end, collision).
-pub const SIM_EVENTS: &str = "/sim/events";
+pub const SIM_EVENTS: &str = "sim/events";
 /// Perception output (`riskmerge_msgs/Surroundings`).
-pub const SURROUNDINGS: &str = "/perception/surroundings";
+pub const SURROUNDINGS: &str = "perception/surroundings";
 /// Merge posteriors (`riskmerge_msgs/MergeRisk`).
-pub const MERGE_RISK: &str = "/risk/merge";
+pub const MERGE_RISK: &str = "risk/merge";
 /// Lane-change risk (`riskmerge_msgs/LaneChangeRisk`).
-pub const LANE_CHANGE_RISK: &str = "/risk/lane_change";
+pub const LANE_CHANGE_RISK: &str = "risk/lane_change";
 /// Planner state (`riskmerge_msgs/PlannerState`).
-pub const PLANNER_STATE: &str = "/planner/state";
+pub const PLANNER_STATE: &str = "planner/state";
 /// Planner transitions (`riskmerge_msgs/ManeuverEvent`).
-pub const PLANNER_EVENTS: &str = "/planner/events";
+pub const PLANNER_EVENTS: &str = "planner/events";
 /// The AV command (`ackermann_msgs/AckermannDriveStamped`).
-pub const COMMAND: &str = "/control/command";
+pub const COMMAND: &str = "control/command";
 /// Left lane camera (`riskmerge_msgs/LaneMarking`).
-pub const CAMERA_LEFT: &str = "/sensors/camera_left/lane_marking";
+pub const CAMERA_LEFT: &str = "sensors/camera_left/lane_marking";
 /// Right lane camera.
-pub const CAMERA_RIGHT: &str = "/sensors/camera_right/lane_marking";
+pub const CAMERA_RIGHT: &str = "sensors/camera_right/lane_marking";
 /// Radars (`radar_msgs/RadarTracks`), in the sensor suite's order front, rear, left, right.
 pub const RADARS: [&str; 4] = [
-    "/sensors/radar_front/tracks",
-    "/sensors/radar_rear/tracks",
-    "/sensors/radar_left/tracks",
-    "/sensors/radar_right/tracks",
+    "sensors/radar_front/tracks",
+    "sensors/radar_rear/tracks",
+    "sensors/radar_left/tracks",
+    "sensors/radar_right/tracks",
 ];
 /// GPS (`sensor_msgs/NavSatFix`).
-pub const GPS: &str = "/sensors/gps/fix";
+pub const GPS: &str = "sensors/gps/fix";
 /// Wheel odometry (`geometry_msgs/TwistStamped`).
-pub const ODOMETRY: &str = "/sensors/odometry";
+pub const ODOMETRY: &str = "sensors/odometry";
 
 /// History depth of the lockstep pipeline topics: enough for every sample of a few steps.
 pub const PIPELINE_DEPTH: usize = 64;

@@ -14,6 +14,7 @@ use riskmerge_ros::Check;
 pub struct NodeWatch {
     silence: Duration,
     own: String,
+    namespace: String,
     last: BTreeMap<String, Instant>,
     ever_silent: BTreeSet<String>,
 }
@@ -28,11 +29,18 @@ pub fn node_of(status_name: &str) -> Option<&str> {
 
 impl NodeWatch {
     /// A watch calling a node silent after `silence` without a status; `own` (the
-    /// watching node's name) is ignored.
+    /// watching node's status name, `sim_bridge` or `av1/sim_bridge`) is ignored, and so is
+    /// every node outside its namespace (another suite sharing `/diagnostics`).
     pub fn new(silence: Duration, own: impl Into<String>) -> Self {
+        let own = own.into();
+        let namespace = own
+            .rsplit_once('/')
+            .map(|(ns, _)| format!("{ns}/"))
+            .unwrap_or_default();
         NodeWatch {
             silence,
-            own: own.into(),
+            own,
+            namespace,
             last: BTreeMap::new(),
             ever_silent: BTreeSet::new(),
         }
@@ -40,7 +48,11 @@ impl NodeWatch {
 
     /// A status named `status_name` arrived at `at`.
     pub fn heard(&mut self, status_name: &str, at: Instant) {
-        if let Some(n) = node_of(status_name).filter(|n| *n != self.own) {
+        let mine = |n: &&str| {
+            n.strip_prefix(self.namespace.as_str())
+                .is_some_and(|base| !base.contains('/'))
+        };
+        if let Some(n) = node_of(status_name).filter(|n| *n != self.own).filter(mine) {
             self.last.insert(n.to_owned(), at);
         }
     }
@@ -117,5 +129,31 @@ mod tests {
         assert_eq!(w.check(s(5.0)).level, Level::Ok);
         assert_eq!(w.ever_silent(), ["recorder"]);
         assert!(w.silent(s(9.0)).iter().any(|(n, _)| n == "planner"));
+    }
+
+    #[test]
+    fn a_watch_hears_only_its_own_namespace() {
+        let t0 = Instant::now();
+        let s = |x: f64| t0 + Duration::from_secs_f64(x);
+        let mut av1 = NodeWatch::new(Duration::from_secs(3), "av1/sim_bridge");
+        let mut root = NodeWatch::new(Duration::from_secs(3), "sim_bridge");
+        for name in [
+            "av1/planner: inputs",
+            "av2/planner: inputs",
+            "planner: inputs",
+            "av1/sub/planner: inputs",
+            "av1/sim_bridge: simulation",
+        ] {
+            av1.heard(name, s(0.0));
+            root.heard(name, s(0.0));
+        }
+        let names = |w: &NodeWatch| {
+            w.silent(s(9.0))
+                .into_iter()
+                .map(|(n, _)| n)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(names(&av1), ["av1/planner"]);
+        assert_eq!(names(&root), ["planner"]);
     }
 }

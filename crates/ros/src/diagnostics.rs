@@ -230,9 +230,10 @@ pub struct Diagnostics {
 }
 
 impl Diagnostics {
-    /// Publishes on `/diagnostics` for `node` with the default rates; hardware id = node name.
+    /// Publishes on `/diagnostics` for `node` with the default rates; statuses named
+    /// `"<node>: <check>"` with [`NodeHandle::status_name`], hardware id = node name.
     pub fn new(node: &mut NodeHandle) -> Result<Self, RosError> {
-        let state = DiagnosticsState::new(node.name(), node.name());
+        let state = DiagnosticsState::new(node.status_name(), node.name());
         Ok(Self {
             state,
             publisher: node.publisher(DIAGNOSTICS_TOPIC, qos::diagnostics())?,

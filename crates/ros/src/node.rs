@@ -148,6 +148,16 @@ impl NodeHandle {
         self.remapper.fully_qualified_node_name()
     }
 
+    /// The node as its `/diagnostics` statuses name it (`"<this>: <check>"`): the base name
+    /// in the root namespace (`planner`), the namespace without its leading `/` before it
+    /// otherwise (`av1/planner`), so that suites in different namespaces sharing
+    /// `/diagnostics` tell their nodes apart.
+    pub fn status_name(&self) -> String {
+        self.fully_qualified_name()
+            .trim_start_matches('/')
+            .to_owned()
+    }
+
     /// Logger name as `rcl` forms it: namespace and name joined by dots, no leading dot.
     pub fn logger_name(&self) -> String {
         self.fully_qualified_name()

@@ -158,8 +158,10 @@ pub fn gaps_param_file(gaps: &CriticalGaps, header: &[String]) -> String {
     }
     let mut text: String = header.iter().map(|l| format!("# {l}\n")).collect();
     // A struct of four doubles always serialises.
+    // `/**/planner`: the planner in any namespace (a suite run with `-r __ns:=/av1` too);
+    // a plain `planner` key is the root namespace's only, as in rcl.
     match riskmerge_params::to_param_yaml(
-        "planner",
+        "/**/planner",
         &Planner {
             merge: Merge {
                 critical_gaps: gaps,

@@ -56,6 +56,25 @@ pub struct RecorderConfig {
     pub poll_period_ms: i64,
 }
 
+/// Where a recorder runs: its namespace and its clock topic (`/clock` as remapped).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Scope {
+    /// The node's namespace (`/` or `/av1`).
+    pub namespace: String,
+    /// The resolved `/clock` (`/clock`, or `/av1/clock` when remapped).
+    pub clock_topic: String,
+}
+
+impl Scope {
+    /// The root namespace, `/clock`.
+    pub fn root() -> Self {
+        Scope {
+            namespace: "/".to_owned(),
+            clock_topic: "/clock".to_owned(),
+        }
+    }
+}
+
 /// Name of the defaults layer in messages.
 pub const DEFAULTS_NAME: &str = "<defaults of recorder>";
 
@@ -147,15 +166,33 @@ impl RecorderConfig {
         }
     }
 
-    /// Whether `topic` is to be recorded.
+    /// Whether `topic` is to be recorded by a recorder in the root namespace whose clock is
+    /// `/clock`.
     pub fn wants(&self, topic: &str) -> bool {
+        self.wants_in(topic, &Scope::root())
+    }
+
+    /// Whether `topic` is to be recorded by a recorder in `scope`: in a namespace other than
+    /// the root, `record_all` takes only the topics under it (another suite on the domain
+    /// publishes the same names in its own namespace; the shared `/diagnostics` and
+    /// `/rosout` hold every suite's nodes); with `record_all` false, `topics` names any
+    /// topic, inside the namespace or not.
+    pub fn wants_in(&self, topic: &str, scope: &Scope) -> bool {
         if self.exclude_topics.iter().any(|t| t == topic) {
             return false;
         }
-        if topic == "/clock" {
+        if topic == scope.clock_topic {
             return self.record_clock;
         }
-        self.record_all || self.topics.iter().any(|t| t == topic)
+        let in_scope = scope.namespace == "/"
+            || topic
+                .strip_prefix(scope.namespace.as_str())
+                .is_some_and(|rest| rest.starts_with('/'));
+        if self.record_all {
+            in_scope
+        } else {
+            self.topics.iter().any(|t| t == topic)
+        }
     }
 
     /// The output directory.
@@ -167,6 +204,31 @@ impl RecorderConfig {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn in_a_namespace_record_all_takes_only_its_topics_and_its_clock() {
+        let c = RecorderConfig::default();
+        let av1 = Scope {
+            namespace: "/av1".to_owned(),
+            clock_topic: "/av1/clock".to_owned(),
+        };
+        assert!(c.wants_in("/av1/risk/merge", &av1));
+        assert!(c.wants_in("/av1/clock", &av1) == c.record_clock);
+        for other in [
+            "/av2/risk/merge",
+            "/av10/risk/merge",
+            "/risk/merge",
+            "/diagnostics",
+        ] {
+            assert!(!c.wants_in(other, &av1), "{other}");
+        }
+        // /clock is a topic like any other there (another suite's clock).
+        assert!(!c.wants_in("/clock", &av1));
+        let mut named = c.clone();
+        named.record_all = false;
+        named.topics = vec!["/diagnostics".to_owned()];
+        assert!(named.wants_in("/diagnostics", &av1) && !named.wants_in("/av1/risk/merge", &av1));
+    }
 
     #[test]
     fn shipped_defaults_parse_and_select_topics() {

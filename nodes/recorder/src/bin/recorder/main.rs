@@ -33,6 +33,7 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use riskmerge_node::help::{self, NodeHelp};
+use riskmerge_recorder::config::Scope;
 use riskmerge_recorder::metadata::metadata_yaml;
 use riskmerge_recorder::naming::{bag_name, output_paths};
 use riskmerge_recorder::{BagWriter, OutputForm, RecorderConfig};
@@ -166,7 +167,14 @@ fn run(
     let discovery = Duration::from_secs_f64(config.discovery_period_s);
     let idle = Duration::from_millis(u64::try_from(config.poll_period_ms).unwrap_or(2));
     let form = config.form;
-    let mut session = Session::new(config, writer);
+    let scope = Scope {
+        namespace: setup.node.namespace().to_owned(),
+        clock_topic: setup
+            .node
+            .resolve_topic(riskmerge_ros::clock::CLOCK_TOPIC)
+            .map_err(|e| e.to_string())?,
+    };
+    let mut session = Session::new(config, scope, writer);
     let shutdown = setup.shutdown.clone();
     let mut next_discovery = Instant::now();
     // `recording` on /diagnostics: sim_bridge's watchdog notices a recorder that went silent.

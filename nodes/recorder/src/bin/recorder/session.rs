@@ -7,6 +7,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 use riskmerge_msgs::from_cdr;
 use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
+use riskmerge_recorder::config::Scope;
 use riskmerge_recorder::qos::adapt_request;
 use riskmerge_recorder::sequence::SequenceTracker;
 use riskmerge_recorder::{BagError, BagWriter, ChannelId, ChannelSpec, OfferedQos, RecorderConfig};
@@ -74,6 +75,7 @@ struct Own {
 /// Subscriptions, the open bag and the sim time.
 pub struct Session {
     config: RecorderConfig,
+    scope: Scope,
     writer: BagWriter,
     topics: BTreeMap<String, Recorded>,
     own: BTreeMap<String, Own>,
@@ -139,10 +141,11 @@ pub fn wall_ns() -> u64 {
 }
 
 impl Session {
-    /// A session writing into `writer`.
-    pub fn new(config: RecorderConfig, writer: BagWriter) -> Self {
+    /// A session writing into `writer`, recording what `config` wants in `scope`.
+    pub fn new(config: RecorderConfig, scope: Scope, writer: BagWriter) -> Self {
         Self {
             config,
+            scope,
             writer,
             topics: BTreeMap::new(),
             own: BTreeMap::new(),
@@ -177,7 +180,7 @@ impl Session {
             }
         }
         for (topic, (type_name, offers)) in by_topic {
-            if !self.config.wants(&topic) {
+            if !self.config.wants_in(&topic, &self.scope) {
                 log::debug!("not recording {topic} (parameters)");
                 self.ignored.insert(topic);
                 continue;
@@ -198,7 +201,8 @@ impl Session {
                 "recording {topic} [{type_name}] ({} publisher(s))",
                 offers.len()
             );
-            let is_clock = topic == "/clock" && type_name == "rosgraph_msgs/msg/Clock";
+            let is_clock =
+                topic == self.scope.clock_topic && type_name == "rosgraph_msgs/msg/Clock";
             self.topics.insert(
                 topic,
                 Recorded {
@@ -283,7 +287,7 @@ impl Session {
         offer: &riskmerge_ros::QosProfile,
         data: Vec<u8>,
     ) -> Result<(), SessionError> {
-        if !self.config.wants(topic) {
+        if !self.config.wants_in(topic, &self.scope) {
             return Ok(());
         }
         let channel = match self.own.get(topic) {

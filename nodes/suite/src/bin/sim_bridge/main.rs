@@ -146,7 +146,7 @@ fn run(
     )?;
     let mut watch = NodeWatch::new(
         Duration::from_secs_f64(run.node_silence_s),
-        node.name().to_owned(),
+        node.status_name(),
     );
     let mut diagnostics = Diagnostics::new(node)?;
     riskmerge_node::runtime::warn_unused_qos_overrides(node);
