@@ -192,12 +192,14 @@ mod tests {
         };
         let text = gaps_param_file(&gaps, &["critical gaps".to_string()]);
         assert!(
-            text.starts_with("# critical gaps\nplanner:\n  ros__parameters:\n"),
+            text.starts_with("# critical gaps\n/**/planner:\n  ros__parameters:\n"),
             "{text}"
         );
-        let set = riskmerge_params::ParamFile::parse(&text, "gaps.yaml")
-            .expect("parses")
-            .params_for("/planner");
+        let file = riskmerge_params::ParamFile::parse(&text, "gaps.yaml").expect("parses");
+        // The planner in any namespace, and no other node.
+        assert_eq!(file.params_for("/av1/planner"), file.params_for("/planner"));
+        assert!(file.params_for("/controller").is_empty());
+        let set = file.params_for("/planner");
         let get = |k: &str| match set.get(k).map(|p| &p.value) {
             Some(riskmerge_params::ParamValue::Double(x)) => *x,
             other => panic!("{k}: {other:?}"),
