@@ -83,7 +83,7 @@ fn gaps_file_holds_the_experiments_critical_gaps() {
     assert_eq!(leaves.len(), 4, "{yaml}");
     for (key, value) in leaves {
         let rest = key
-            .strip_prefix("planner.ros__parameters.merge.critical_gaps.")
+            .strip_prefix("/**/planner.ros__parameters.merge.critical_gaps.")
             .unwrap_or_else(|| panic!("unexpected key {key}"));
         let (gap, side) = rest.split_once('.').expect("gapNN.side");
         let want = cal["gaps"][gap][side].as_f64().expect("number");
