@@ -183,7 +183,12 @@ def test_std_copies_match_ros2_jazzy():
     # Only radar_msgs and ackermann_msgs (copied verbatim from upstream) are not in the store.
     missing = {n for n in std_names if n not in jazzy.fielddefs}
     assert {n.split('/')[0] for n in missing} <= {'radar_msgs', 'ackermann_msgs'}
-    assert len(std_names) - len(missing) >= 19
+    assert len(std_names) - len(missing) >= 25
+    # The ego state and frames (issue 16 item 5) are among the types checked here.
+    for name in ('nav_msgs/msg/Odometry', 'tf2_msgs/msg/TFMessage',
+                 'geometry_msgs/msg/PoseWithCovariance', 'geometry_msgs/msg/TwistWithCovariance',
+                 'geometry_msgs/msg/Transform', 'geometry_msgs/msg/TransformStamped'):
+        assert name in std_names and name not in missing, name
     for name in std_names:
         if name in missing:
             continue

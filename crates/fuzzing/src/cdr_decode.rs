@@ -1,5 +1,5 @@
 //! CDR decoding of every generated message type (custom and standard: `NavSatFix`,
-//! `RadarTracks`, `AckermannDriveStamped`, `Clock`, `TwistStamped`, ...).
+//! `RadarTracks`, `AckermannDriveStamped`, `Clock`, `Odometry`, `TFMessage`, ...).
 //!
 //! Input: byte 0 picks the type (index into `all_types()`, modulo its length); the rest is
 //! the payload with its 4-byte encapsulation header. Checked: decoding never panics and
