@@ -118,7 +118,8 @@ perception:
       camera_right_frame_id: "camera_right"
       # GPS frame id. Allowed: a non-empty frame id.
       gps_frame_id: "gps"
-      # Odometry frame id. Allowed: a non-empty frame id.
+      # The odometry's `child_frame_id` (the AV frame, which its twist is in). Allowed: a
+      # non-empty frame id.
       odometry_frame_id: "base_link"
       # Standard deviation of a camera's lateral offset (m). Allowed: [0.001, 5].
       camera_offset_sd_m: 0.05

@@ -247,8 +247,21 @@ sensors:
     odometry:
       # Whether it publishes.
       enabled: true
-      # `header.frame_id`. Allowed: a non-empty frame id.
+      # `child_frame_id`: the AV frame, which the twist is expressed in. Allowed: a non-empty
+      # frame id.
       frame_id: "base_link"
+      # `header.frame_id`: the frame of the pose (REP 105's `odom`), the child of `map` on
+      # `/tf`. Allowed: a non-empty frame id other than `frame_id` and `map`.
+      odom_frame_id: "odom"
+      # Pose of the odom frame in `map` (the `map` → `odom` transform on `/tf`); identity by
+      # default: the simulated odometry does not drift.
+      odom_origin:
+        # Origin x in the parent frame (m). Allowed: [-100000, 100000].
+        x_m: 0.0
+        # Origin y in the parent frame (m). Allowed: [-100000, 100000].
+        y_m: 0.0
+        # Yaw of the x axis from the parent's x axis (rad, counter-clockwise). Allowed: [-7, 7].
+        yaw_rad: 0.0
       # Publishing rate (Hz). Allowed: [0.1, 1000].
       rate_hz: 50.0
       # Time of the first message (s). Allowed: [0, 3600].

@@ -66,7 +66,7 @@ def stamp_ns(t) -> int:
 
 TOPICS = {
     "clock": ("rt/clock", "rosgraph_msgs/Clock"),
-    "odometry": ("rt/sensors/odometry", "geometry_msgs/TwistStamped"),
+    "odometry": ("rt/odom", "nav_msgs/Odometry"),
     "surroundings": ("rt/perception/surroundings", "riskmerge_msgs/Surroundings"),
     "risk": ("rt/risk/merge", "riskmerge_msgs/MergeRisk"),
     "state": ("rt/planner/state", "riskmerge_msgs/PlannerState"),

@@ -720,7 +720,7 @@ def test_realtime_50hz_run_recorded_without_drops(tmp_path: Path) -> None:
 SENSOR_TOPICS = ['/sensors/camera_left/lane_marking', '/sensors/camera_right/lane_marking',
                  '/sensors/radar_front/tracks', '/sensors/radar_rear/tracks',
                  '/sensors/radar_left/tracks', '/sensors/radar_right/tracks',
-                 '/sensors/gps/fix', '/sensors/odometry']
+                 '/sensors/gps/fix', '/odom']
 
 
 def test_sensor_perception_run_records_every_topic_from_its_first_sample(tmp_path: Path) -> None:

@@ -30,7 +30,7 @@ RELAYED = {"/clock": "rosgraph_msgs/Clock"} | {
     t: ty for t, ty in zip(SENSOR_TOPICS, [
         "riskmerge_msgs/LaneMarking", "riskmerge_msgs/LaneMarking",
         "radar_msgs/RadarTracks", "radar_msgs/RadarTracks", "radar_msgs/RadarTracks",
-        "radar_msgs/RadarTracks", "sensor_msgs/NavSatFix", "geometry_msgs/TwistStamped"])}
+        "radar_msgs/RadarTracks", "sensor_msgs/NavSatFix", "nav_msgs/Odometry"])}
 
 
 class BestEffortRelay:

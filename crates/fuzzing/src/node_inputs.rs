@@ -11,7 +11,7 @@
 //! with no stale stream and a fresh risk below its own threshold ([`assert_safe_start`]).
 
 use riskmerge_msgs::builtin_interfaces::msg::Time;
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{
     LaneMarking, MergeRisk, PerceivedVehicle, SideRisk, Surroundings,
@@ -121,7 +121,7 @@ fn perception(data: &[u8]) {
             0 => inputs.cameras.extend(decode::<LaneMarking>(payload)),
             1 => inputs.radars.extend(decode::<RadarTracks>(payload)),
             2 => inputs.gps.extend(decode::<NavSatFix>(payload)),
-            3 => inputs.odometry.extend(decode::<TwistStamped>(payload)),
+            3 => inputs.odometry.extend(decode::<Odometry>(payload)),
             4 => inputs.target_lane = payload.first().copied(),
             _ => {
                 if let Some(c) = decode::<Clock>(payload) {

@@ -31,8 +31,32 @@ pub const RADARS: [&str; 4] = [
 ];
 /// GPS (`sensor_msgs/NavSatFix`).
 pub const GPS: &str = "/sensors/gps/fix";
-/// Wheel odometry (`geometry_msgs/TwistStamped`).
-pub const ODOMETRY: &str = "/sensors/odometry";
+/// The AV's odometry (`nav_msgs/Odometry`, frame `odom`, child `base_link`): the wheel
+/// odometry's speed and yaw rate in its twist, sim_bridge's pose of the AV. `/odom` is the
+/// name ROS users expect for it (REP 105's odom frame; what ros2_control's
+/// diff_drive_controller, Gazebo's odometry publisher and Nav2's default `odom_topic` use),
+/// so a localisation stack publishing there (or remapped there) replaces sim_bridge's.
+pub const ODOMETRY: &str = "/odom";
+/// Transforms that change (`tf2_msgs/TFMessage`): `map` → `odom` → `base_link`.
+pub const TF: &str = "/tf";
+/// Transforms that never change (`tf2_msgs/TFMessage`): `base_link` → the sensor frames.
+pub const TF_STATIC: &str = "/tf_static";
+
+/// History depth of `/tf` (tf2's `DynamicBroadcasterQoS`).
+pub const TF_DEPTH: usize = 100;
+
+/// QoS of `/tf`: reliable, volatile, keep last 100 — tf2's `TransformBroadcaster`
+/// (`DynamicBroadcasterQoS`), which every `TransformListener` matches.
+pub fn tf() -> QosProfile {
+    qos::reliable(TF_DEPTH)
+}
+
+/// QoS of `/tf_static`: reliable, transient local, keep last 1 — tf2's
+/// `StaticTransformBroadcaster` (`StaticBroadcasterQoS`): one message with every static
+/// transform, delivered to late joiners.
+pub fn tf_static() -> QosProfile {
+    qos::latched()
+}
 
 /// History depth of the lockstep pipeline topics: enough for every sample of a few steps.
 pub const PIPELINE_DEPTH: usize = 64;

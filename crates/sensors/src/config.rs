@@ -235,15 +235,41 @@ impl Default for GpsConfig {
     }
 }
 
-/// Wheel odometry: speed along the AV's heading and yaw rate
-/// (`geometry_msgs/TwistStamped`, frame `base_link`).
+/// A planar pose in a parent frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlanarPose {
+    /// Origin x in the parent frame (m).
+    pub x_m: f64,
+    /// Origin y in the parent frame (m).
+    pub y_m: f64,
+    /// Yaw of the x axis from the parent's x axis (rad, counter-clockwise).
+    pub yaw_rad: f64,
+}
+
+impl PlanarPose {
+    /// As a [`Pose2`](crate::frames::Pose2).
+    pub fn pose(&self) -> crate::frames::Pose2 {
+        crate::frames::Pose2::new(self.x_m, self.y_m, self.yaw_rad)
+    }
+}
+
+/// Wheel odometry: speed along the AV's heading and yaw rate, published as the twist of
+/// `nav_msgs/Odometry` (`/odom`: pose in `odom_frame_id`, twist in `frame_id`; see
+/// [`crate::tf`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OdometryConfig {
     /// Whether it publishes.
     pub enabled: bool,
-    /// `header.frame_id`.
+    /// `child_frame_id`: the AV frame, which the twist is expressed in.
     pub frame_id: String,
+    /// `header.frame_id`: the frame of the pose (REP 105's `odom`), the child of `map` on
+    /// `/tf`.
+    pub odom_frame_id: String,
+    /// Pose of the odom frame in `map` (the `map` → `odom` transform on `/tf`); identity
+    /// by default: the simulated odometry does not drift.
+    pub odom_origin: PlanarPose,
     /// Publishing rate (Hz).
     pub rate_hz: f64,
     /// Time of the first message (s).
@@ -261,6 +287,8 @@ impl Default for OdometryConfig {
         OdometryConfig {
             enabled: true,
             frame_id: "base_link".to_owned(),
+            odom_frame_id: "odom".to_owned(),
+            odom_origin: PlanarPose::default(),
             rate_hz: 50.0,
             phase_s: 0.0,
             dropout_probability: 0.0,
@@ -400,6 +428,19 @@ impl NodeConfig for SensorsConfig {
         c.group("odometry", |c| {
             let o = &self.odometry;
             check_rate(c, o.rate_hz, o.phase_s, o.dropout_probability, &o.frame_id);
+            let odom = &o.odom_frame_id;
+            c.rule(
+                "odom_frame_id",
+                odom,
+                !odom.is_empty() && *odom != o.frame_id && odom != crate::frames::MAP_FRAME_ID,
+                "a non-empty frame id other than `frame_id` and `map`",
+            );
+            c.group("odom_origin", |c| {
+                let p = &o.odom_origin;
+                c.range("x_m", p.x_m, Range::closed(-1e5, 1e5));
+                c.range("y_m", p.y_m, Range::closed(-1e5, 1e5));
+                c.range("yaw_rad", p.yaw_rad, Range::closed(-7.0, 7.0));
+            });
             c.range("speed_sd_mps", o.speed_sd_mps, Range::closed(0.0, 10.0));
             c.range(
                 "yaw_rate_sd_radps",

@@ -1,7 +1,7 @@
 //! The messages the AV's sensors publish in one step (each only when due) — what the
 //! simulated sensors produce and an in-process perception consumes.
 
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
@@ -18,8 +18,8 @@ pub struct SensorFrame {
     pub radars: Vec<RadarTracks>,
     /// GPS fix.
     pub gps: Option<NavSatFix>,
-    /// Wheel odometry.
-    pub odometry: Option<TwistStamped>,
+    /// Wheel odometry (`/odom`: its twist is the measurement, its pose the simulator's).
+    pub odometry: Option<Odometry>,
 }
 
 impl SensorFrame {

@@ -2,7 +2,7 @@
 //! rejected with a [`Reason`] and a detail naming the sensor and field.
 
 use riskmerge_msgs::builtin_interfaces::msg::Time;
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::RadarTrack;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
 use riskmerge_msgs::sensor_msgs::msg::{NavSatFix, NavSatStatus};
@@ -83,10 +83,10 @@ pub fn gps(f: &NavSatFix) -> Result<(), Fail> {
     Ok(())
 }
 
-/// Odometry speed and yaw rate.
-pub fn odometry(o: &TwistStamped, lim: &InputLimits) -> Result<(), Fail> {
-    let l = &o.twist.linear;
-    let a = &o.twist.angular;
+/// Odometry speed and yaw rate (the twist; the pose is not used and not checked).
+pub fn odometry(o: &Odometry, lim: &InputLimits) -> Result<(), Fail> {
+    let l = &o.twist.twist.linear;
+    let a = &o.twist.twist.angular;
     for (n, v) in [("x", l.x), ("y", l.y), ("z", l.z)] {
         finite(&format!("twist.linear.{n}"), v)?;
     }

@@ -59,7 +59,7 @@ pub struct EgoSensors {
     pub camera_right_frame_id: String,
     /// GPS frame id.
     pub gps_frame_id: String,
-    /// Odometry frame id.
+    /// The odometry's `child_frame_id` (the AV frame, which its twist is in).
     pub odometry_frame_id: String,
     /// Standard deviation of a camera's lateral offset (m).
     pub camera_offset_sd_m: f64,

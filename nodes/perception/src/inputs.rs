@@ -1,7 +1,7 @@
 //! What perception reads in one step: the raw sensor messages received since the last
 //! step (any number of each, any order) and the lane the planner targets.
 
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::LaneMarking;
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
@@ -16,8 +16,10 @@ pub struct PerceptionInputs {
     pub radars: Vec<RadarTracks>,
     /// GPS fixes.
     pub gps: Vec<NavSatFix>,
-    /// Wheel odometry.
-    pub odometry: Vec<TwistStamped>,
+    /// Odometry (`nav_msgs/Odometry`, `/odom`): only its twist is read — speed
+    /// (`linear.x`) and yaw rate (`angular.z`) in `child_frame_id`, the AV frame — so any
+    /// localisation stack's odometry can stand in for sim_bridge's.
+    pub odometry: Vec<Odometry>,
     /// Lane whose vehicles are `lead`, `lag` and `lag2`; `None` = the lane to the left of
     /// the AV's current lane if there is one, else the lane to its right.
     pub target_lane: Option<u8>,

@@ -308,8 +308,9 @@ impl Perception {
             }
         }
         for o in &inputs.odometry {
+            // The twist is in the child frame, which must be the AV's.
             let Some(k) = self.frame_index(
-                &o.header.frame_id,
+                &o.child_frame_id,
                 &[(ODOM, es.odometry_frame_id.as_str())],
                 "odometry",
             ) else {
@@ -323,8 +324,8 @@ impl Perception {
                 out.push((
                     t,
                     EgoMeas::Odometry {
-                        speed: o.twist.linear.x,
-                        yaw_rate: o.twist.angular.z,
+                        speed: o.twist.twist.linear.x,
+                        yaw_rate: o.twist.twist.angular.z,
                     },
                 ));
             }

@@ -9,9 +9,9 @@ pub enum Reason {
     NonFinite,
     /// A value is outside its plausible range (named in the detail).
     Absurd,
-    /// `header.frame_id` is empty.
+    /// The sensor's frame id (`header.frame_id`; an odometry's `child_frame_id`) is empty.
     EmptyFrameId,
-    /// `header.frame_id` is not a configured sensor frame.
+    /// The sensor's frame id is not a configured sensor frame.
     UnknownFrameId,
     /// `header.stamp.nanosec` ≥ 10⁹.
     BadStamp,

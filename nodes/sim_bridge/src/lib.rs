@@ -18,6 +18,8 @@
 //!   ([`sumo::SumoSim`], the scenario on Eclipse SUMO over TraCI); [`open_backend`] picks
 //!   one by [`BackendKind`].
 //! - [`sensors`]: the AV's simulated sensors ([`SensorSuite`]) on the ground truth.
+//! - [`localization`]: the AV's frames (`/tf`, `/tf_static`) and, for ground-truth runs, its
+//!   exact odometry (`/odom`) ([`Localization`]).
 #![warn(missing_docs)]
 
 pub mod backend;
@@ -30,6 +32,7 @@ mod error;
 mod index;
 mod inflow;
 mod lateral;
+pub mod localization;
 mod longitudinal;
 mod merging;
 mod mobil;
@@ -53,11 +56,12 @@ pub use detector::DetectorReading;
 pub use ego::{EgoMission, EgoState};
 pub use error::ConfigError;
 pub use inflow::InflowStats;
+pub use localization::{Localization, LocalizationFrame};
 pub use merging::AcceptedGap;
 pub use outcome::{EgoCommand, StepOutcome};
 pub use params::DEFAULTS_NAME;
 pub use queries::{LeaderLink, Neighbour};
 pub use road::{LaneGeometry, MergeGeometry, OffRoad, Road};
-pub use sensors::{SensorFrame, SensorSuite};
+pub use sensors::{ExactOdometry, SensorFrame, SensorSuite};
 pub use sim::Sim;
 pub use vehicle::{EGO_ID, Origin, VehicleId, VehicleSnapshot};

@@ -7,7 +7,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use riskmerge_map::MapConfig;
 use riskmerge_msgs::builtin_interfaces::msg::Time;
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::{RadarTrack, RadarTracks};
 use riskmerge_msgs::riskmerge_msgs::msg::{LaneMarking, PerceivedVehicle, Surroundings};
 use riskmerge_msgs::sensor_msgs::msg::{NavSatFix, NavSatStatus};
@@ -108,14 +108,19 @@ fn inject(k: usize, t: f64, inp: &mut PerceptionInputs) -> Vec<Reason> {
             expect.extend([Reason::EmptyFrameId, Reason::UnknownFrameId]);
         }
         64 => {
-            let mut o = TwistStamped {
-                header: header("base_link", t + 10.0),
-                ..TwistStamped::default()
+            let mut o = Odometry {
+                header: header("odom", t + 10.0),
+                child_frame_id: "base_link".to_owned(),
+                ..Odometry::default()
             };
             inp.odometry.push(o.clone());
-            o.header = header("base_link", t);
-            o.twist.linear.x = -50.0;
-            inp.odometry.insert(0, o);
+            o.header = header("odom", t);
+            o.twist.twist.linear.x = -50.0;
+            inp.odometry.insert(0, o.clone());
+            // The twist of an odometry in another child frame is not the AV's.
+            o.twist.twist.linear.x = 20.0;
+            o.child_frame_id = "imu_link".to_owned();
+            inp.odometry.push(o);
             inp.cameras.insert(
                 0,
                 LaneMarking {
@@ -125,7 +130,12 @@ fn inject(k: usize, t: f64, inp: &mut PerceptionInputs) -> Vec<Reason> {
                     ..LaneMarking::default()
                 },
             );
-            expect.extend([Reason::FutureStamp, Reason::Absurd, Reason::Absurd]);
+            expect.extend([
+                Reason::FutureStamp,
+                Reason::Absurd,
+                Reason::Absurd,
+                Reason::UnknownFrameId,
+            ]);
         }
         65 => {
             // A huge track list is rejected on its length alone (no per-track work).
@@ -183,7 +193,7 @@ fn rejected_inputs_have_no_effect_and_are_counted() {
         let want = expected.iter().filter(|&&e| e == r).count() as u64;
         assert_eq!(dirty.rejections().count(r), want, "{r:?}");
     }
-    assert_eq!(expected.len(), 12);
+    assert_eq!(expected.len(), 13);
     // The perception really perceived: lane 1, the car ahead as `front`, the two cars of
     // lane 2 (the default target, left) as `lag` and `lag2`, nobody as `lead`.
     let (t, inp) = good_inputs(151).pop().expect("one more");

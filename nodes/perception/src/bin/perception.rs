@@ -1,5 +1,6 @@
-//! `perception`: the AV's raw sensors (`/sensors/...`: two lane cameras, four radars, GPS,
-//! wheel odometry; never ground truth) -> `/perception/surroundings`, with
+//! `perception`: the AV's raw sensors (`/sensors/...`: two lane cameras, four radars, GPS)
+//! and the odometry's twist (`/odom`, `nav_msgs/Odometry`: the ego speed and yaw rate; its
+//! pose is not read; never ground truth) -> `/perception/surroundings`, with
 //! [`riskmerge_perception::Perception`] (lane index, cross-track and heading error,
 //! remaining distance, lead/lag/lag2/front/following with gap, speed and acceleration from
 //! tracks associated over time).
@@ -20,7 +21,7 @@
 use std::process::ExitCode;
 use std::time::Duration;
 
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{LaneMarking, Surroundings};
 use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
@@ -70,7 +71,7 @@ struct Sensors {
     right: RosSubscription<LaneMarking>,
     radars: Vec<RosSubscription<RadarTracks>>,
     gps: RosSubscription<NavSatFix>,
-    odometry: RosSubscription<TwistStamped>,
+    odometry: RosSubscription<Odometry>,
 }
 
 struct PerceptionNode {
@@ -193,14 +194,14 @@ fn help() -> Result<NodeHelp, String> {
     topics.push(TopicDoc::of::<LaneMarking>(In, topics::CAMERA_LEFT, s()).only(rt));
     topics.push(TopicDoc::of::<LaneMarking>(In, topics::CAMERA_RIGHT, s()).only(rt));
     topics.push(TopicDoc::of::<NavSatFix>(In, topics::GPS, s()).only(rt));
-    topics.push(TopicDoc::of::<TwistStamped>(In, topics::ODOMETRY, s()).only(rt));
+    topics.push(TopicDoc::of::<Odometry>(In, topics::ODOMETRY, s()).only(rt));
     topics.push(TopicDoc::of::<Surroundings>(Out, topics::SURROUNDINGS, q()));
     topics.extend(help::standard_topics(false));
     Ok(NodeHelp {
         name: NAME,
         summary: "the AV's surroundings (lanes, ego state, tracked lead and lag) from the \
-                  cameras' lane markings, four radars, GPS and odometry, every /clock step, as \
-                  /perception/surroundings",
+                  cameras' lane markings, four radars, GPS and the twist of /odom, every /clock \
+                  step, as /perception/surroundings",
         topics,
         params: vec![
             help::params_of::<PerceptionConfig>()?,

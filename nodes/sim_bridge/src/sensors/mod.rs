@@ -12,7 +12,8 @@
 //!   there);
 //! - [`gps`]: `sensor_msgs/NavSatFix` through the exact WGS84 conversion of
 //!   `riskmerge_sensors::geodetic`;
-//! - [`odometry`]: `geometry_msgs/TwistStamped` (speed, yaw rate).
+//! - [`odometry`]: `nav_msgs/Odometry` (its twist the measured speed and yaw rate, its
+//!   pose the simulator's; [`ExactOdometry`] the noise-free one of ground-truth runs).
 //!
 //! [`SensorSuite::step`] is called every simulation step; each sensor publishes when its
 //! schedule ([`schedule::Schedule`]) is due, drops a message with its dropout probability
@@ -29,5 +30,6 @@ pub mod radar;
 pub mod schedule;
 mod suite;
 
+pub use odometry::ExactOdometry;
 pub use riskmerge_sensors::SensorFrame;
 pub use suite::SensorSuite;

@@ -1,9 +1,14 @@
 //! `sim_bridge`: the traffic simulator as a ROS 2 node.
 //!
-//! Publishes `/clock`, `/sim/ground_truth` (`TrafficState`, evaluation only), `/sim/events`
-//! and, per its parameter `perception`, either the AV's raw sensors (`riskmerge_sensors`:
-//! two lane cameras, four radars, GPS, odometry) or the exact ground-truth `Surroundings`
-//! the in-process runner uses; applies `/control/command`. Clock modes (`suite.clock_mode`):
+//! Publishes `/clock`, `/sim/ground_truth` (`TrafficState`, evaluation only), `/sim/events`,
+//! the AV's frames and ego state as ROS expects them — `/tf` (`map` → `odom` → `base_link`,
+//! every step), `/tf_static` (`base_link` → the sensor frames, once, transient local) and
+//! `/odom` (`nav_msgs/Odometry`: with simulated sensors the wheel odometry's, whose twist
+//! perception reads; in ground-truth runs the exact one, every step;
+//! `riskmerge_sim_bridge::localization`) — and, per its parameter `perception`, either the
+//! AV's raw sensors (`riskmerge_sensors`: two lane cameras, four radars, GPS) or the exact
+//! ground-truth `Surroundings` the in-process runner uses; applies `/control/command`.
+//! Clock modes (`suite.clock_mode`):
 //! `lockstep` (step k advances once `/control/command` and `/planner/state` stamped t_k have
 //! arrived, [`step`]) and `realtime` (`suite.rate_hz` on the wall clock; missed steps
 //! counted).
@@ -134,6 +139,8 @@ fn run(
     }
     let mission = sim.mission();
     let mut out = Outputs::new(node, setup)?;
+    // Transient local: readers that join later (the recorder, RViz) still get it.
+    out.publish_static(sim.time())?;
     let inputs = Inputs {
         command: node.subscription(topics::COMMAND, topics::pipeline())?,
         state: node.subscription(topics::PLANNER_STATE, topics::pipeline())?,
@@ -371,11 +378,12 @@ fn run(
 }
 
 fn help() -> Result<NodeHelp, String> {
-    use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+    use riskmerge_msgs::nav_msgs::msg::Odometry;
     use riskmerge_msgs::radar_msgs::msg::RadarTracks;
     use riskmerge_msgs::riskmerge_msgs::msg::{LaneMarking, Surroundings, TrafficState};
     use riskmerge_msgs::rosgraph_msgs::msg::Clock;
     use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
+    use riskmerge_msgs::tf2_msgs::msg::TFMessage;
     use riskmerge_node::help::{Direction::In, Direction::Out, TopicDoc};
     let q = topics::pipeline;
     let sensors = "perception: sensors";
@@ -383,6 +391,9 @@ fn help() -> Result<NodeHelp, String> {
         TopicDoc::of::<Clock>(Out, "/clock", riskmerge_ros::qos::clock_publisher()),
         TopicDoc::of::<TrafficState>(Out, topics::GROUND_TRUTH, q()),
         TopicDoc::of::<ManeuverEvent>(Out, topics::SIM_EVENTS, topics::events()),
+        TopicDoc::of::<TFMessage>(Out, topics::TF, topics::tf()),
+        TopicDoc::of::<TFMessage>(Out, topics::TF_STATIC, topics::tf_static()),
+        TopicDoc::of::<Odometry>(Out, topics::ODOMETRY, q()),
         TopicDoc::of::<Surroundings>(Out, topics::SURROUNDINGS, q())
             .only("perception: ground-truth"),
     ];
@@ -392,7 +403,6 @@ fn help() -> Result<NodeHelp, String> {
     t.push(TopicDoc::of::<LaneMarking>(Out, topics::CAMERA_LEFT, q()).only(sensors));
     t.push(TopicDoc::of::<LaneMarking>(Out, topics::CAMERA_RIGHT, q()).only(sensors));
     t.push(TopicDoc::of::<NavSatFix>(Out, topics::GPS, q()).only(sensors));
-    t.push(TopicDoc::of::<TwistStamped>(Out, topics::ODOMETRY, q()).only(sensors));
     t.push(TopicDoc::of::<AckermannDriveStamped>(
         In,
         topics::COMMAND,
@@ -418,8 +428,9 @@ fn help() -> Result<NodeHelp, String> {
     Ok(NodeHelp {
         name: "sim_bridge",
         summary: "the simulator as a node: synthetic traffic (builtin or SUMO), the AV driven \
-                  by /control/command, sensors or ground-truth surroundings, /clock; prints the \
-                  run summary and exits at the end of the scenario",
+                  by /control/command, sensors or ground-truth surroundings, the AV's /odom and \
+                  frames (/tf, /tf_static), /clock; prints the run summary and exits at the end \
+                  of the scenario",
         topics: t,
         params: vec![
             own,
@@ -432,6 +443,14 @@ fn help() -> Result<NodeHelp, String> {
              config/map/merge.param.yaml (or lane_change.param.yaml); sensors from \
              config/sensors.param.yaml's defaults. Stdout: the run summary (one JSON line). \
              The in-process run is `riskmerge run`.",
+            "Frames (REP 105): /tf carries map -> odom (sensors' odometry.odom_origin, identity \
+             by default) and odom -> base_link (the AV's pose) every step; /tf_static \
+             base_link -> camera_left, camera_right, radar_*, gps as mounted. /odom \
+             (frame odom, child base_link) every step (with sensors at odometry.rate_hz): \
+             its pose the AV's (exact, covariance \
+             0); its twist the speed (linear.x) and yaw rate (angular.z) of the wheel odometry \
+             with its noise variances (perception: sensors), or exact with variance 0 \
+             (ground-truth); linear.y is not measured (variance 1e6).",
         ],
     })
 }

@@ -1,12 +1,13 @@
 //! The publishers of one simulation step and the messages they write.
 
-use riskmerge_msgs::geometry_msgs::msg::TwistStamped;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{
     LaneMarking, ManeuverEvent, Surroundings, TrafficState, VehicleState,
 };
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_msgs::std_msgs::msg::Header;
+use riskmerge_msgs::tf2_msgs::msg::TFMessage;
 use riskmerge_msgs::time::from_sec;
 use riskmerge_node::NodeError;
 use riskmerge_node::topics;
@@ -14,8 +15,8 @@ use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
 use riskmerge_run::PerceptionKind;
 use riskmerge_run::RunSpec;
 use riskmerge_run::source::{GroundTruth, PerceptionSource};
-use riskmerge_sim_bridge::SensorSuite;
 use riskmerge_sim_bridge::TrafficBackend;
+use riskmerge_sim_bridge::{Localization, SensorSuite};
 
 use crate::params::Setup;
 
@@ -26,6 +27,11 @@ pub struct Outputs {
     pub events: RosPublisher<ManeuverEvent>,
     pub surroundings: Option<RosPublisher<Surroundings>>,
     pub sensors: Option<SensorOutputs>,
+    /// `/odom`: the wheel odometry's (sensors) or the exact one (ground truth).
+    pub odometry: RosPublisher<Odometry>,
+    pub tf: RosPublisher<TFMessage>,
+    pub tf_static: RosPublisher<TFMessage>,
+    pub localization: Localization,
 }
 
 pub struct SensorOutputs {
@@ -34,7 +40,6 @@ pub struct SensorOutputs {
     pub right: RosPublisher<LaneMarking>,
     pub radars: Vec<(String, RosPublisher<RadarTracks>)>,
     pub gps: RosPublisher<NavSatFix>,
-    pub odometry: RosPublisher<TwistStamped>,
 }
 
 /// What step k published (kept for resends).
@@ -45,7 +50,8 @@ pub struct StepMessages {
     pub cameras: Vec<(bool, LaneMarking)>,
     pub radars: Vec<RadarTracks>,
     pub gps: Option<NavSatFix>,
-    pub odometry: Option<TwistStamped>,
+    pub odometry: Option<Odometry>,
+    pub tf: Option<TFMessage>,
 }
 
 fn traffic_state(sim: &dyn TrafficBackend, step: u64, header: &Header) -> TrafficState {
@@ -90,7 +96,6 @@ impl Outputs {
                     right: node.publisher(topics::CAMERA_RIGHT, q())?,
                     radars,
                     gps: node.publisher(topics::GPS, q())?,
-                    odometry: node.publisher(topics::ODOMETRY, q())?,
                 })
             }
         };
@@ -103,8 +108,19 @@ impl Outputs {
             truth: node.publisher(topics::GROUND_TRUTH, q())?,
             events: node.publisher(topics::SIM_EVENTS, topics::events())?,
             surroundings,
+            odometry: node.publisher(topics::ODOMETRY, q())?,
+            tf: node.publisher(topics::TF, topics::tf())?,
+            tf_static: node.publisher(topics::TF_STATIC, topics::tf_static())?,
+            localization: Localization::new(&setup.sensors, sensors.is_none()),
             sensors,
         })
+    }
+
+    /// Publishes `/tf_static` (transient local: once, late joiners get it), stamped `t`.
+    pub fn publish_static(&self, t: f64) -> Result<(), NodeError> {
+        self.tf_static
+            .publish(self.localization.static_transforms(t))?;
+        Ok(())
     }
 
     /// Builds the messages of the current step.
@@ -119,8 +135,12 @@ impl Outputs {
             stamp: stamp.clone(),
             frame_id: "map".to_owned(),
         };
+        let vehicles = sim.vehicles();
+        let local = self.localization.step(&vehicles, sim.time());
         let mut m = StepMessages {
             truth: traffic_state(sim, step, &header),
+            tf: local.tf,
+            odometry: local.odometry,
             ..StepMessages::default()
         };
         if self.surroundings.is_some() {
@@ -131,7 +151,7 @@ impl Outputs {
             );
         }
         if let Some(s) = &mut self.sensors {
-            let frame = s.suite.step(&sim.vehicles(), sim.road(), sim.time());
+            let frame = s.suite.step(&vehicles, sim.road(), sim.time());
             m.cameras = frame
                 .camera_left
                 .map(|c| (true, c))
@@ -145,7 +165,8 @@ impl Outputs {
         Ok(m)
     }
 
-    /// Publishes a step's messages, `/clock` last (perception steps on `/clock`).
+    /// Publishes a step's messages, `/odom` then `/clock` last (perception steps on
+    /// `/clock`).
     pub fn publish(&self, m: &StepMessages, now: RosTime) -> Result<(), NodeError> {
         self.truth.publish(m.truth.clone())?;
         if let (Some(p), Some(s)) = (&self.surroundings, &m.surroundings) {
@@ -165,9 +186,13 @@ impl Outputs {
             if let Some(g) = &m.gps {
                 s.gps.publish(g.clone())?;
             }
-            if let Some(o) = &m.odometry {
-                s.odometry.publish(o.clone())?;
-            }
+        }
+        if let Some(tf) = &m.tf {
+            self.tf.publish(tf.clone())?;
+        }
+        // The odometry last before /clock, as the wheel odometry always was.
+        if let Some(o) = &m.odometry {
+            self.odometry.publish(o.clone())?;
         }
         self.clock.publish(now)?;
         Ok(())

@@ -50,9 +50,16 @@ pub fn wait_for_peers(
             (resolve(topics::MERGE_RISK)?, 2),
             (state.clone(), 2),
             (resolve(riskmerge_ros::clock::CLOCK_TOPIC)?, 1),
+            (resolve(topics::TF)?, 1),
+            (resolve(topics::TF_STATIC)?, 1),
         ];
-        if perception == PerceptionKind::GroundTruth {
-            wanted.push((input_topic.clone(), readers + 1));
+        match perception {
+            PerceptionKind::GroundTruth => {
+                wanted.push((input_topic.clone(), readers + 1));
+                wanted.push((resolve(topics::ODOMETRY)?, 1));
+            }
+            // Perception reads /odom too.
+            PerceptionKind::Sensors => wanted.push((resolve(topics::ODOMETRY)?, 2)),
         }
         for (topic, n) in &wanted {
             ok = ok && node.wait_until(|h| h.subscription_count(topic), *n, timeout, shutdown);
