@@ -98,7 +98,10 @@ lines = [
     '  recorded perception and list where its posteriors differ (a regression check);',
     '- `riskmerge bag export bags/samples/merge_congested --topic /risk/merge --csv`;',
     '- Foxglove: open the directory\'s `.mcap` and import the layout',
-    '  `config/foxglove/riskmerge_layout.json` (posteriors, gaps, FSM state, speeds).',
+    '  `config/foxglove/riskmerge_layout.json` (posteriors, gaps, FSM state, speeds);',
+    '- RViz or Foxglove\'s 3D panel: `/tf` (`map` -> `odom` -> `base_link`), `/tf_static`',
+    '  (`base_link` -> the sensor frames) and `/odom` (`nav_msgs/Odometry`) place the AV and',
+    '  its sensors.',
     '',
 ]
 for c in conditions:

@@ -457,7 +457,10 @@ RUN = ['--condition', 'congested', '--seed', '1', '--warm-up', '20', '--duration
 # steps + 1 messages, plus at most one per resent step (a step unanswered for resend_s wall
 # seconds is published again, and answered again from the nodes' caches).
 PER_STEP = ['/clock', '/sim/ground_truth', '/perception/surroundings', '/risk/merge',
-            '/planner/state', '/control/command']
+            '/planner/state', '/control/command', '/odom']
+# sim_bridge's /tf is per step too, but a TFMessage has no header (its transforms carry the
+# stamps); /tf_static is written once (transient local).
+PER_STEP_TF = '/tf'
 
 
 def suite_env(domain_offset: int = 0) -> dict[str, str]:
@@ -583,11 +586,12 @@ def assert_nothing_lost(report: dict, summary: dict) -> None:
     if realtime:
         # sim_bridge's own topics: every step, 0..=steps, none cut.
         assert len(clock) == steps + 1 and clock == sorted(set(clock)), (len(clock), steps)
-    for topic in PER_STEP:
+    for topic in PER_STEP + [PER_STEP_TF]:
         n = counts[topic]
         if realtime:
-            assert_every_step_in_order(bag, topic, clock)
-            if topic in ('/clock', '/sim/ground_truth'):
+            if topic != PER_STEP_TF:
+                assert_every_step_in_order(bag, topic, clock)
+            if topic in ('/clock', '/sim/ground_truth', '/odom', PER_STEP_TF):
                 assert n == steps + 1, (topic, n, steps)
         elif resends == 0:
             assert n == steps + 1, (topic, n, steps)
@@ -595,6 +599,9 @@ def assert_nothing_lost(report: dict, summary: dict) -> None:
             assert steps + 1 <= n <= steps + 1 + resends, (topic, n, steps, resends)
         [w] = writers[topic]
         assert (w['first'], w['last'], w['received']) == (1, n, n), (topic, w)
+    assert counts['/tf_static'] == 1
+    [w] = writers['/tf_static']
+    assert (w['first'], w['last'], w['received']) == (1, 1, 1), w
     assert counts['/planner/events'] == events
     assert counts['/sim/events'] == 2  # scenario start and end
     [w] = writers['/sim/events']

@@ -5,8 +5,22 @@ rosbag2_bagfile_information:
     nanoseconds: 10940000000
   starting_time:
     nanoseconds_since_epoch: 120000000000
-  message_count: 3344
+  message_count: 4453
   topics_with_message_count:
+    - topic_metadata:
+        name: "/diagnostics"
+        type: "diagnostic_msgs/msg/DiagnosticArray"
+        serialization_format: cdr
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e"
+      message_count: 57
+    - topic_metadata:
+        name: "/clock"
+        type: "rosgraph_msgs/msg/Clock"
+        serialization_format: cdr
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564"
+      message_count: 548
     - topic_metadata:
         name: "/control/command"
         type: "ackermann_msgs/msg/AckermannDriveStamped"
@@ -15,12 +29,12 @@ rosbag2_bagfile_information:
         type_description_hash: "RIHS01_48ca7612a08d3bb72744fd98b71b7cf2ea24c6ad50fa4e1aa0bbad963c90d8cf"
       message_count: 548
     - topic_metadata:
-        name: "/diagnostics"
-        type: "diagnostic_msgs/msg/DiagnosticArray"
+        name: "/perception/surroundings"
+        type: "riskmerge_msgs/msg/Surroundings"
         serialization_format: cdr
-        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e"
-      message_count: 45
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_97509356769b3a66ba1423cc4728942ef3a610716f57b2fec086e51dd7a30fcc"
+      message_count: 548
     - topic_metadata:
         name: "/planner/events"
         type: "riskmerge_msgs/msg/ManeuverEvent"
@@ -57,18 +71,18 @@ rosbag2_bagfile_information:
         type_description_hash: "RIHS01_e28ce254ca8abc06abf92773b74602cdbf116ed34fbaf294fb9f81da9f318eac"
       message_count: 5
     - topic_metadata:
-        name: "/clock"
-        type: "rosgraph_msgs/msg/Clock"
+        name: "/sim/ground_truth"
+        type: "riskmerge_msgs/msg/TrafficState"
         serialization_format: cdr
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564"
+        type_description_hash: "RIHS01_49ef5612f4e76b11aba81c6f41acbf79dc15f6d2f3d065c92a7d9969a56959b3"
       message_count: 548
     - topic_metadata:
-        name: "/perception/surroundings"
-        type: "riskmerge_msgs/msg/Surroundings"
+        name: "/odom"
+        type: "nav_msgs/msg/Odometry"
         serialization_format: cdr
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_97509356769b3a66ba1423cc4728942ef3a610716f57b2fec086e51dd7a30fcc"
+        type_description_hash: "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0"
       message_count: 548
     - topic_metadata:
         name: "/sim/events"
@@ -78,12 +92,19 @@ rosbag2_bagfile_information:
         type_description_hash: "RIHS01_fd4d0345b276a3a09c748c3f2083e64fc9133e9bad112c56f6851f2c58ed5db9"
       message_count: 2
     - topic_metadata:
-        name: "/sim/ground_truth"
-        type: "riskmerge_msgs/msg/TrafficState"
+        name: "/tf"
+        type: "tf2_msgs/msg/TFMessage"
         serialization_format: cdr
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_49ef5612f4e76b11aba81c6f41acbf79dc15f6d2f3d065c92a7d9969a56959b3"
+        type_description_hash: "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087"
       message_count: 548
+    - topic_metadata:
+        name: "/tf_static"
+        type: "tf2_msgs/msg/TFMessage"
+        serialization_format: cdr
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087"
+      message_count: 1
   compression_format: ""
   compression_mode: ""
   relative_file_paths:
@@ -94,6 +115,6 @@ rosbag2_bagfile_information:
         nanoseconds_since_epoch: 120000000000
       duration:
         nanoseconds: 10940000000
-      message_count: 3344
+      message_count: 4453
   custom_data: ~
   ros_distro: jazzy
