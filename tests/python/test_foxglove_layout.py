@@ -27,14 +27,17 @@ PRIMITIVE = NUMERIC | {'string', 'wstring'}
 
 
 def suite_topics() -> dict[str, str]:
-    """Topic name -> `pkg/msg/Type`, from topics.rs (type named in the constant's doc)."""
+    """Topic name (in the root namespace) -> `pkg/msg/Type`, from topics.rs (type named in
+    the constant's doc)."""
     text = TOPICS_RS.read_text()
     out: dict[str, str] = {}
     pattern = re.compile(r'((?:^///.*\n)+)pub const \w+: &str = "([^"]+)";', re.M)
     for doc, topic in pattern.findall(text):
         m = re.search(r'`(\w+)/(\w+)`', doc)
         if m:
-            out[topic] = f'{m.group(1)}/msg/{m.group(2)}'
+            # As resolved in the root namespace (the pipeline's names are relative).
+            name = topic if topic.startswith('/') else f'/{topic}'
+            out[name] = f'{m.group(1)}/msg/{m.group(2)}'
     return out
 
 
