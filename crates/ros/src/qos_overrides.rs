@@ -177,38 +177,27 @@ impl QosOverrides {
                 }
             };
             let entry = out.entries.entry((topic.to_owned(), endpoint)).or_default();
-            let text = |allowed: &str| match &p.value {
-                ParamValue::String(s) => Ok(s.as_str()),
-                v => Err(invalid(format!(
-                    "expected a string ({allowed}), got {}",
-                    v.type_name()
-                ))),
-            };
             match policy {
                 "reliability" => {
-                    entry.reliability = Some(match text("reliable, best_effort")? {
-                        "reliable" => Reliability::Reliable {
-                            when_full: WhenFull::DEFAULT,
-                        },
-                        "best_effort" => Reliability::BestEffort,
-                        other => return Err(invalid(bad_value(other, "reliable, best_effort"))),
-                    });
+                    let reliable = Reliability::Reliable {
+                        when_full: WhenFull::DEFAULT,
+                    };
+                    let choices = [
+                        ("reliable", reliable),
+                        ("best_effort", Reliability::BestEffort),
+                    ];
+                    entry.reliability = Some(pick(&p.value, &choices).map_err(invalid)?);
                 }
                 "durability" => {
-                    entry.durability = Some(match text("volatile, transient_local")? {
-                        "volatile" => Durability::Volatile,
-                        "transient_local" => Durability::TransientLocal,
-                        other => {
-                            return Err(invalid(bad_value(other, "volatile, transient_local")));
-                        }
-                    });
+                    let choices = [
+                        ("volatile", Durability::Volatile),
+                        ("transient_local", Durability::TransientLocal),
+                    ];
+                    entry.durability = Some(pick(&p.value, &choices).map_err(invalid)?);
                 }
                 "history" => {
-                    entry.keep_all = Some(match text("keep_last, keep_all")? {
-                        "keep_last" => false,
-                        "keep_all" => true,
-                        other => return Err(invalid(bad_value(other, "keep_last, keep_all"))),
-                    });
+                    let choices = [("keep_last", false), ("keep_all", true)];
+                    entry.keep_all = Some(pick(&p.value, &choices).map_err(invalid)?);
                 }
                 "depth" => match p.value {
                     ParamValue::Integer(d) if (1..=MAX_DEPTH).contains(&d) => {
@@ -277,6 +266,27 @@ fn bad_value(got: &str, allowed: &str) -> String {
     } else {
         format!("`{got}`: expected one of {allowed}")
     }
+}
+
+/// The value of `choices` that a string parameter names (the policy names as rclcpp
+/// spells them), or why not.
+fn pick<T: Copy>(value: &ParamValue, choices: &[(&str, T)]) -> Result<T, String> {
+    let allowed = choices
+        .iter()
+        .map(|(name, _)| *name)
+        .collect::<Vec<_>>()
+        .join(", ");
+    let ParamValue::String(s) = value else {
+        return Err(format!(
+            "expected a string ({allowed}), got {}",
+            value.type_name()
+        ));
+    };
+    choices
+        .iter()
+        .find(|(name, _)| name == s)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| bad_value(s, &allowed))
 }
 
 #[cfg(test)]

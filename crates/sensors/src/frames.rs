@@ -137,8 +137,7 @@ impl Mount {
 
     /// A point of this sensor's frame → the AV frame.
     pub fn sensor_to_av(&self, x: f64, y: f64) -> (f64, f64) {
-        let (ax, ay) = rotate(x, y, self.yaw_rad);
-        (ax + self.x_m, ay + self.y_m)
+        self.pose().apply(x, y)
     }
 
     /// The sensor frame's pose in the AV frame (`base_link`).
