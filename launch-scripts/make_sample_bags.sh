@@ -33,7 +33,7 @@ domain0="${ROS_DOMAIN_ID:-57}"
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 unset ROS_LOCALHOST_ONLY ROS_STATIC_PEERS
 if [ "$build" = 1 ]; then
-  (cd "$root" && cargo build --quiet --bins -p riskmerge_suite -p riskmerge_perception -p riskmerge_risk_assessment -p riskmerge_planner -p riskmerge_control -p riskmerge_recorder -p riskmerge) \
+  (cd "$root" && cargo build --quiet --bins -p riskmerge) \
     || { echo "cargo build failed" >&2; exit 2; }
 fi
 [ -x "$bin/riskmerge" ] || { echo "missing $bin/riskmerge" >&2; exit 2; }

@@ -93,10 +93,9 @@ case "$backend" in builtin|sumo) ;; *) echo "--backend must be builtin or sumo" 
 target="${CARGO_TARGET_DIR:-$root/target}"
 bin="${RISKMERGE_BIN_DIR:-$target/debug}"
 if [ "$build" = 1 ]; then
-  # riskmerge: `riskmerge gaps` gives the gap strategies their critical gaps.
-  pkgs=(-p riskmerge_suite -p riskmerge_perception -p riskmerge_risk_assessment -p riskmerge_planner -p riskmerge_control -p riskmerge)
-  [ "$record" = 1 ] && [ -d "$root/nodes/recorder" ] && pkgs+=(-p riskmerge_recorder)
-  (cd "$root" && cargo build --quiet --bins "${pkgs[@]}") || { echo "cargo build failed" >&2; exit 2; }
+  # The root package riskmerge holds every node binary and the CLI (`riskmerge gaps` gives
+  # the gap strategies their critical gaps).
+  (cd "$root" && cargo build --quiet --bins -p riskmerge) || { echo "cargo build failed" >&2; exit 2; }
 fi
 nodes=(sim_bridge risk_assessment planner controller)
 [ "$perception" = sensors ] && nodes+=(perception)

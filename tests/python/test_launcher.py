@@ -7,7 +7,7 @@
   when the recorder is respawned (`--respawn`): a name with `$(...)` and spaces runs nothing;
 - `--respawn` backs off and stops at `--respawn-limit`.
 
-Needs `cargo build -p riskmerge_suite -p riskmerge_recorder --bins` (RISKMERGE_BIN_DIR).
+Needs `cargo build -p riskmerge --bins` (RISKMERGE_BIN_DIR).
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@
 - the `sumo` child also dies when sim_bridge is stopped by SIGTERM (clean shutdown) or
   killed by SIGKILL (no destructor runs: PR_SET_PDEATHSIG).
 
-Needs `cargo build -p riskmerge_suite -p riskmerge_recorder -p riskmerge --bins`
+Needs `cargo build -p riskmerge --bins`
 (RISKMERGE_BIN_DIR).
 """
 
@@ -56,7 +56,7 @@ def binaries():
     missing = [n for n in need if not (BIN_DIR / n).is_file()]
     if missing:
         pytest.fail(f"missing {missing} in {BIN_DIR}: "
-                    "cargo build -p riskmerge_suite -p riskmerge_recorder -p riskmerge --bins")
+                    "cargo build -p riskmerge --bins")
 
 
 def alive(pid: int) -> bool:
