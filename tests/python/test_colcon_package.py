@@ -145,9 +145,10 @@ def installed(colcon: Path, tmp_path_factory) -> dict:
     # colcon builds a package in BUILD_BASE/<package>, cargo-ament-build passes that to cargo
     # as --target-dir and installs the binaries from it: a link to the existing target dir.
     (build_base / PKG).symlink_to(target, target_is_directory=True)
-    # colcon writes its command environment into the build base (the target dir here).
+    # colcon writes its command environment and result into the build base (the target dir
+    # here): removed again, unless they were there before.
     written = [target / f for f in ('colcon_command_prefix_build.sh',
-                                    'colcon_command_prefix_build.sh.env')]
+                                    'colcon_command_prefix_build.sh.env', 'colcon_build.rc')]
     existed = [f.exists() for f in written]
     cmd = [str(colcon), '--log-base', str(ws / 'log'), 'build', '--base-paths', str(REPO),
            '--packages-select', PKG, '--build-base', str(build_base),
