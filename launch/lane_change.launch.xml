@@ -33,23 +33,29 @@
   <arg name="perception" default="ground-truth" description="ground-truth | sensors (sensors also starts the perception node)"/>
   <arg name="backend" default="builtin" description="traffic simulator of sim_bridge: builtin | sumo"/>
   <arg name="record" default="true" description="start the recorder (a bag of every topic, in bags/ of the working directory)"/>
+  <arg name="namespace" default="" description="run the whole suite in this namespace (/av1): every node's namespace, its /clock remapped to NS/clock (as merge.sh --namespace)"/>
 
+  <!-- The suite's /clock is its own simulator's: NS/clock in a namespace; in the root
+       namespace (or under an including file's <push-ros-namespace>) the relative "clock". -->
+  <let name="clock" value="$(eval '&quot;$(var namespace)/clock&quot; if &quot;$(var namespace)&quot; else &quot;clock&quot;')"/>
   <let name="config" value="$(find-pkg-share riskmerge)/config"/>
   <let name="map" value="$(var config)/map/lane_change.param.yaml"/>
   <let name="sensors" value="$(eval '&quot;$(var perception)&quot; == &quot;sensors&quot;')"/>
 
   <include file="$(dirname)/end_with_sim_bridge.launch.py"/>
 
-  <node pkg="riskmerge" exec="recorder" name="recorder" if="$(var record)">
+  <node pkg="riskmerge" exec="recorder" name="recorder" if="$(var record)" namespace="$(var namespace)">
     <param from="$(var config)/recorder.param.yaml"/>
     <param name="use_sim_time" value="true"/>
+    <remap from="/clock" to="$(var clock)"/>
   </node>
-  <node pkg="riskmerge" exec="risk_assessment" name="risk_assessment">
+  <node pkg="riskmerge" exec="risk_assessment" name="risk_assessment" namespace="$(var namespace)">
     <param from="$(var config)/suite.param.yaml"/>
     <param name="suite.clock_mode" value="$(var clock_mode)"/>
     <param from="$(var config)/risk_assessment.param.yaml"/>
+    <remap from="/clock" to="$(var clock)"/>
   </node>
-  <node pkg="riskmerge" exec="planner" name="planner">
+  <node pkg="riskmerge" exec="planner" name="planner" namespace="$(var namespace)">
     <param from="$(var config)/suite.param.yaml"/>
     <param name="suite.clock_mode" value="$(var clock_mode)"/>
     <param from="$(var config)/planner.param.yaml"/>
@@ -59,21 +65,24 @@
     <param name="lane_change.target_lane" value="3"/>
     <param name="run.label" value="lane-change_$(var condition)"/>
     <param name="run.seed" value="$(var seed)"/>
+    <remap from="/clock" to="$(var clock)"/>
   </node>
-  <node pkg="riskmerge" exec="controller" name="controller">
+  <node pkg="riskmerge" exec="controller" name="controller" namespace="$(var namespace)">
     <param from="$(var config)/suite.param.yaml"/>
     <param name="suite.clock_mode" value="$(var clock_mode)"/>
     <param from="$(var config)/controller.param.yaml"/>
     <param from="$(var map)"/>
+    <remap from="/clock" to="$(var clock)"/>
   </node>
-  <node pkg="riskmerge" exec="perception" name="perception" if="$(var sensors)">
+  <node pkg="riskmerge" exec="perception" name="perception" if="$(var sensors)" namespace="$(var namespace)">
     <param from="$(var config)/suite.param.yaml"/>
     <param name="suite.clock_mode" value="$(var clock_mode)"/>
     <param from="$(var config)/perception.param.yaml"/>
     <param from="$(var map)"/>
     <param name="target_lane" value="3"/>
+    <remap from="/clock" to="$(var clock)"/>
   </node>
-  <node pkg="riskmerge" exec="sim_bridge" exec_name="sim_bridge" name="sim_bridge">
+  <node pkg="riskmerge" exec="sim_bridge" exec_name="sim_bridge" name="sim_bridge" namespace="$(var namespace)">
     <param from="$(var config)/suite.param.yaml"/>
     <param name="suite.clock_mode" value="$(var clock_mode)"/>
     <param from="$(var config)/sim_bridge.param.yaml"/>
@@ -86,5 +95,6 @@
     <param name="perception" value="$(var perception)"/>
     <param name="record" value="$(var record)"/>
     <param name="backend" value="$(var backend)"/>
+    <remap from="/clock" to="$(var clock)"/>
   </node>
 </launch>

@@ -18,10 +18,13 @@ launch_ros/substitutions/find_package.py (Humble's and Jazzy's are the same):
   started: `pkg`, `exec`, `name`, `exec_name`, the executable launch_ros would run
   (ExecutableInPackage: `exec` on PATH=<package prefix>/lib/<pkg>, null when not there), the
   `<param>` children in order (`from` -> ["file", PATH]; `name`/`value` -> ["param", NAME,
-  VALUE]) and the `<remap>` children (["from", "to"]). launch_ros turns these, in this
-  order, into `--ros-args -r __node:=NAME --params-file ... -r from:=to`. Any other
-  attribute or child of `<node>` (namespace, args, ros_args, nested or typed params) is
-  refused, so that nothing the file says goes unchecked.
+  VALUE]), the `<remap>` children (["from", "to"]) and `ns`, the namespace launch_ros
+  passes as `-r __ns:=NS` (launch_ros/actions/node.py: the `namespace` attribute prefixed
+  with a `<push-ros-namespace>` one when relative, made absolute; null when neither is
+  given). launch_ros turns these, in this order, into `--ros-args -r __node:=NAME
+  -r __ns:=NS --params-file ... -r from:=to`. Any other attribute or child of `<node>`
+  (args, ros_args, nested or typed params) is refused, so that nothing the file says goes
+  unchecked.
 """
 
 from __future__ import annotations
@@ -66,11 +69,12 @@ class FindPackageShare(Substitution):
 class CapturedNode(Action):
     """A launch_ros `<node>`, recorded instead of started."""
 
-    def __init__(self, *, package, executable, name=None, exec_name=None, params=(),
-                 remaps=(), **kwargs) -> None:
+    def __init__(self, *, package, executable, name=None, exec_name=None, namespace=None,
+                 params=(), remaps=(), **kwargs) -> None:
         super().__init__(**kwargs)
         self.package, self.executable, self.name, self.exec_name = (
             package, executable, name, exec_name)
+        self.namespace = namespace
         self.params, self.remaps = list(params), list(remaps)
 
     @classmethod
@@ -78,7 +82,8 @@ class CapturedNode(Action):
         _, kwargs = super().parse(entity, parser)  # if / unless
         kwargs['package'] = parser.parse_substitution(entity.get_attr('pkg'))
         kwargs['executable'] = parser.parse_substitution(entity.get_attr('exec'))
-        for attr, key in (('name', 'name'), ('exec_name', 'exec_name')):
+        for attr, key in (('name', 'name'), ('exec_name', 'exec_name'),
+                          ('namespace', 'namespace')):
             value = entity.get_attr(attr, optional=True)
             if value is not None:
                 kwargs[key] = parser.parse_substitution(value)
@@ -104,10 +109,20 @@ class CapturedNode(Action):
             return None if s is None else perform_substitutions(context, s)
 
         package, executable = sub(self.package), sub(self.executable)
+        # launch_ros's rule: a relative namespace goes under <push-ros-namespace>'s
+        # (launch configuration ros_namespace), and the result is made absolute.
+        ns, base = sub(self.namespace), context.launch_configurations.get('ros_namespace')
+        if ns is None:
+            ns = base
+        elif base and not ns.startswith('/'):
+            ns = base.rstrip('/') + '/' + ns
+        if ns is not None:
+            ns = ns.rstrip('/')
+            ns = ns if ns.startswith('/') else '/' + ns
         libexec = os.path.join(get_package_prefix(package), 'lib', package)
         NODES.append({
             'pkg': package, 'exec': executable, 'name': sub(self.name),
-            'exec_name': sub(self.exec_name),
+            'exec_name': sub(self.exec_name), 'ns': ns,
             'resolved': shutil.which(executable, path=libexec) if os.path.isdir(libexec) else None,
             'params': [[kind] + [sub(x) for x in rest] for kind, *rest in self.params],
             'remaps': [[sub(a), sub(b)] for a, b in self.remaps],

@@ -363,6 +363,8 @@ CASES = [
     ('lane_change.launch.xml', {}),
     ('lane_change.launch.xml', {'condition': 'uncongested', 'strategy': 'ttc', 'seed': '4',
                                 'perception': 'sensors'}),
+    ('merge.launch.xml', {'namespace': '/av1', 'perception': 'sensors'}),
+    ('lane_change.launch.xml', {'namespace': '/av2'}),
 ]
 
 
@@ -389,9 +391,10 @@ def executable_form(case: tuple[str, dict], tmp: Path, ros2_launch: Path) -> dic
 
 
 def ros_args(argv: list[str], root: Path) -> dict:
-    """--ros-args ARGV as (files relative to ROOT/, values) in order, node name, remaps."""
+    """--ros-args ARGV as (files relative to ROOT/, values) in order, node name, namespace,
+    remaps."""
     assert argv and argv[0] == '--ros-args', argv
-    params, remaps, name = [], [], None
+    params, remaps, name, ns = [], [], None, None
     it = iter(argv[1:])
     for a in it:
         value = next(it)
@@ -404,11 +407,13 @@ def ros_args(argv: list[str], root: Path) -> dict:
             k, v = value.split(':=', 1)
             if k == '__node':
                 name = v
+            elif k == '__ns':
+                ns = v
             else:
                 remaps.append([k, v])
         else:
             raise AssertionError(f'unexpected argument {a} in {argv}')
-    return {'params': params, 'remaps': remaps, 'name': name}
+    return {'params': params, 'remaps': remaps, 'name': name, 'ns': ns}
 
 
 def relative(path: str, root: Path) -> str:
@@ -425,6 +430,11 @@ def launch_ros_form(case: tuple[str, dict], distro: str, share: Path, prefix_pat
     p = run(cmd, env=launch_env(tmp, prefix_path), cwd=tmp, timeout=120)
     assert p.returncode == 0, (distro, p.stdout[-2000:], p.stderr[-3000:])
     return json.loads(out.read_text())
+
+
+def ns_of(node: dict):
+    """The namespace launch_ros gives a captured node, None for the root namespace."""
+    return None if node['ns'] in (None, '/') else node['ns']
 
 
 @pytest.mark.parametrize('case', CASES, ids=lambda c: f'{c[0]}-{"-".join(c[1]) or "defaults"}')
@@ -465,9 +475,14 @@ def test_launch_ros_form_equals_executable_form(case, installed: dict, ament_ind
                 'exec': n['exec'],
                 'params': [[k, relative(r[0], share)] if k == 'file' else [k, *r]
                            for k, *r in n['params']],
-                'remaps': n['remaps'],
+                # launch_ros passes the namespace as -r __ns:=NS, the root one as
+                # __ns:=/ (the default), and there the remap /clock -> clock resolves to
+                # /clock: both what no argument gives.
+                'remaps': [r for r in n['remaps']
+                           if not (ns_of(n) is None and r == ['/clock', 'clock'])],
                 # launch_ros passes name as -r __node:=NAME; without it the node's own name
                 'name': n['name'],
+                'ns': ns_of(n),
             }
         for n in want.values():
             n['name'] = n['name'] or n['exec']
