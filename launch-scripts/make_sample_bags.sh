@@ -96,7 +96,7 @@ lines = [
     '  `riskmerge bag play bags/samples/merge_congested --clock` — replay into the suite;',
     '- `riskmerge bag rerisk bags/samples/merge_congested` — re-run the risk model on the',
     '  recorded perception and list where its posteriors differ (a regression check);',
-    '- `riskmerge bag export bags/samples/merge_congested --topic /risk/merge --csv`;',
+    '- `riskmerge bag export bags/samples/merge_congested --topic /risk/merge`;',
     '- Foxglove: open the directory\'s `.mcap` and import the layout',
     '  `config/foxglove/riskmerge_layout.json` (posteriors, gaps, FSM state, speeds);',
     '- RViz or Foxglove\'s 3D panel: `/tf` (`map` -> `odom` -> `base_link`), `/tf_static`',

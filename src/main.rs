@@ -30,12 +30,14 @@ enum Cmd {
     Run(cmd::run::RunArgs),
     /// Critical gaps of a condition as a planner parameter file (for gap50 / gap85).
     Gaps(cmd::gaps::GapsArgs),
-    /// MCAP bags: info, play, export --csv, recover.
+    /// MCAP bags: info, play, rerisk, export (CSV), recover.
     Bag(cmd::bag::BagArgs),
     /// Soak: the merge experiment over many seeds with randomised conditions.
     Soak(cmd::soak::SoakArgs),
     /// Generated parameter files, JSON schemas and README tables: gen | check.
     Params(cmd::params::ParamsArgs),
+    /// Topics on the DDS domain without ROS 2: list, echo (as ros2 topic echo), hz.
+    Topic(cmd::topic::TopicArgs),
 }
 
 fn main() -> ExitCode {
@@ -50,6 +52,7 @@ fn main() -> ExitCode {
         Cmd::Bag(args) => cmd::bag::run(args),
         Cmd::Soak(args) => cmd::soak::run(args),
         Cmd::Params(args) => cmd::params::run(args),
+        Cmd::Topic(args) => cmd::topic::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

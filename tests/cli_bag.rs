@@ -113,7 +113,7 @@ fn rerisk_finds_the_one_changed_posterior() {
 fn bad_bag_paths_exit_with_2() {
     for args in [
         &["bag", "info", "/nonexistent/x.mcap"][..],
-        &["bag", "export", "/nonexistent", "--topic", "/a", "--csv"][..],
+        &["bag", "export", "/nonexistent", "--topic", "/a"][..],
         &["bag", "recover", "/nonexistent/x.mcap"][..],
     ] {
         let out = riskmerge(args);

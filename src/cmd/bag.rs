@@ -8,7 +8,7 @@
 //!   timing and each topic's recorded QoS.
 //! - `bag rerisk BAG [--config FILE] [--tolerance T]`: the risk stage re-run offline on the
 //!   perception topic, compared with the recorded `MergeRisk` (see [`rerisk`]).
-//! - `bag export BAG --topic T --csv [-o FILE]`: one topic, decoded and flattened to columns.
+//! - `bag export BAG --topic T [-o FILE]`: one topic, decoded and flattened to CSV columns.
 //! - `bag recover BAG [-o OUT | --in-place]`: rewrites a truncated or damaged bag as a
 //!   finished one, skipping damaged chunks: into a new file `NAME.recovered.mcap` (a directory
 //!   into `DIR.recovered/` with its `metadata.yaml`), or over the original with `--in-place`.
@@ -59,15 +59,18 @@ enum BagCmd {
     /// recorded MergeRisk.
     Rerisk(rerisk::ReriskArgs),
     /// Export one topic as CSV (decoded with the riskmerge_msgs types).
+    ///
+    /// Needs: a bag (.mcap file or bag directory) holding TOPIC with a type of
+    /// riskmerge_msgs' generated types (and the recorded type hash equal to this build's).
+    /// Output: a header row `log_time_ns,publish_time_ns,sequence` then the flattened field
+    /// names (`lead.posterior`, `header.stamp.sec`, array elements `tracks.0.position.x`),
+    /// then one row per message.
     Export {
         /// The bag.
         bag: PathBuf,
         /// Topic to export.
         #[arg(long)]
         topic: String,
-        /// CSV output (the only format).
-        #[arg(long)]
-        csv: bool,
         /// Output file (default: stdout).
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -134,15 +137,7 @@ pub fn run(args: BagArgs) -> anyhow::Result<()> {
         }
         BagCmd::Play(a) => play::run(a, read),
         BagCmd::Rerisk(a) => rerisk::run(a, read),
-        BagCmd::Export {
-            bag,
-            topic,
-            csv,
-            output,
-        } => {
-            if !csv {
-                return Err(UsageError("bag export: give --csv (the only format)".into()).into());
-            }
+        BagCmd::Export { bag, topic, output } => {
             let files = resolve_with(&bag, read).map_err(classify)?;
             let report = match &output {
                 Some(p) => {

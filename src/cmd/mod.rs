@@ -8,6 +8,7 @@ pub mod params;
 pub mod risk;
 pub mod run;
 pub mod soak;
+pub mod topic;
 
 /// Exit code for an error: 2 for bad input or configuration (the user can fix it), 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {

@@ -34,11 +34,41 @@ pub struct RiskArgs {
 #[derive(Subcommand)]
 enum RiskCmd {
     /// Prior risk of each CSV row (merge-lead, merge-lag) or lane-change risk (lc-t1, lc-t2).
+    #[command(after_help = columns_help(&[
+        ("merge-lead", Job::PriorLead),
+        ("merge-lag", Job::PriorLag),
+        ("lc-t1", Job::LcT1),
+        ("lc-t2", Job::LcT2),
+    ]))]
     Prior(PriorArgs),
     /// Prior, both gap likelihoods and the posterior of each CSV row for one side.
+    #[command(after_help = columns_help(&[
+        ("--side lead", Job::PosteriorLead),
+        ("--side lag", Job::PosteriorLag),
+    ]))]
     Posterior(PosteriorArgs),
     /// Time to collision of a follower and its leader (prints seconds, or inf).
     Ttc(TtcArgs),
+}
+
+/// The input columns each model needs and the columns it adds, from the models themselves
+/// (`RowModel::inputs` / `outputs`), for `--help`.
+fn columns_help(models: &[(&str, Job)]) -> String {
+    let mut s = String::from(
+        "CSV columns (header row first; other columns are passed through; SI units: m, m/s, m/s²):\n",
+    );
+    for (name, job) in models {
+        s.push_str(&format!(
+            "  {name}: needs {}; adds {}\n",
+            job.inputs().join(", "),
+            job.outputs().join(", ")
+        ));
+    }
+    s.push_str(
+        "Output: the input columns, then the added ones (`<name>_computed` when the input \
+                already has that column), to stdout.",
+    );
+    s
 }
 
 #[derive(Args)]

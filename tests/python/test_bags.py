@@ -334,7 +334,7 @@ def test_hostile_bags_are_clear_errors(tmp_path: Path) -> None:
     # 20 bytes: the magic, then a record claiming 2^64-1 bytes. A clear error, exit 2.
     huge = tmp_path / 'huge.mcap'
     huge.write_bytes(b'\x89MCAP0\r\n' + b'\x05' + (2**64 - 1).to_bytes(8, 'little') + b'\0\0\0')
-    for args in (['info'], ['export', '--topic', '/a', '--csv']):
+    for args in (['info'], ['export', '--topic', '/a']):
         r = subprocess.run([riskmerge, 'bag', *args[:1], huge, *args[1:]], capture_output=True,
                            text=True, timeout=60)
         assert r.returncode == 2, (args, r.returncode, r.stderr)

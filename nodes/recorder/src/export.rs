@@ -1,4 +1,4 @@
-//! `bag export --csv`: one topic's messages decoded with the generated `riskmerge_msgs` types
+//! `bag export`: one topic's messages decoded with the generated `riskmerge_msgs` types
 //! and flattened to columns (see [`crate::flatten`]). The recorded `topic_type_hash` must equal
 //! the type's hash in this build, so a bag recorded with other definitions is refused rather
 //! than decoded wrongly.
