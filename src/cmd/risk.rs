@@ -22,7 +22,8 @@ use riskmerge_risk_assessment::{RiskConfig, RiskModel, ttc};
 use super::UsageError;
 
 mod csv_stream;
-use csv_stream::{push_f64, stream};
+pub(crate) use csv_stream::push_f64;
+use csv_stream::stream;
 
 /// Arguments of `riskmerge risk`.
 #[derive(Args)]

@@ -156,93 +156,12 @@ pub fn yaml_float(f: f64) -> String {
     }
 }
 
-/// Python's `repr(float)` of a finite value: the shortest digits that read back as `f`
-/// (Rust's `{:e}` gives the same digits), laid out in fixed notation when the decimal
-/// exponent is in [-4, 16), else as `d.ddde±XX`.
+/// Python's `repr(float)`: the risk CSV tools' formatter (shortest round trip, Python's
+/// layout and tie rule), shared.
 pub fn py_repr(f: f64) -> String {
-    if !f.is_finite() {
-        return if f.is_nan() {
-            "nan"
-        } else if f > 0.0 {
-            "inf"
-        } else {
-            "-inf"
-        }
-        .to_owned();
-    }
-    let (digits, exp) = shortest_digits(f.abs());
-    let sign = if f.is_sign_negative() { "-" } else { "" };
-    let decpt = exp + 1; // position of the decimal point after the first digit
-    let n = digits.len() as i32;
-    let body = if decpt > -4 && decpt <= 16 {
-        if decpt <= 0 {
-            format!("0.{}{digits}", "0".repeat((-decpt) as usize))
-        } else if decpt >= n {
-            format!("{digits}{}.0", "0".repeat((decpt - n) as usize))
-        } else {
-            let (a, b) = digits.split_at(decpt as usize);
-            format!("{a}.{b}")
-        }
-    } else {
-        let (a, b) = digits.split_at(1);
-        let frac = if b.is_empty() {
-            String::new()
-        } else {
-            format!(".{b}")
-        };
-        let esign = if exp < 0 { '-' } else { '+' };
-        format!("{a}{frac}e{esign}{:02}", exp.abs())
-    };
-    format!("{sign}{body}")
-}
-
-fn sci_digits(sci: &str) -> (String, i32) {
-    let (mantissa, exp) = sci.split_once('e').unwrap_or((sci, "0"));
-    let digits = mantissa.chars().filter(|c| c.is_ascii_digit()).collect();
-    (digits, exp.parse().unwrap_or(0))
-}
-
-/// The shortest significant digits that read back as `x` (> 0) and the decimal exponent of
-/// the first. Rust's `{:e}` gives them, but where two strings of that length are equally
-/// near `x` it may take the upper one; Python (David Gay's dtoa) takes the one with an even
-/// last digit. Such ties need 16 or more digits (f64 has ~15.95 decimal digits), so only
-/// then is `x`'s exact decimal expansion (at most 767 significant digits) looked at.
-fn shortest_digits(x: f64) -> (String, i32) {
-    let (digits, exp) = sci_digits(&format!("{x:e}"));
-    let n = digits.len();
-    if n < 15 {
-        return (digits, exp);
-    }
-    let (exact, exact_exp) = sci_digits(&format!("{x:.800e}"));
-    let tail = exact.get(n..).unwrap_or("");
-    let tie = exact_exp == exp && tail.starts_with('5') && tail[1..].bytes().all(|b| b == b'0');
-    if !tie {
-        return (digits, exp);
-    }
-    let lower = exact[..n].to_owned();
-    let upper = increment(&lower);
-    let reads_back = |d: &str| format!("{}.{}e{exp}", &d[..1], &d[1..]).parse::<f64>() == Ok(x);
-    for cand in [Some(lower), upper].into_iter().flatten() {
-        let even = cand.bytes().last().is_some_and(|b| (b - b'0') % 2 == 0);
-        if even && cand.len() == n && reads_back(&cand) {
-            return (cand, exp);
-        }
-    }
-    (digits, exp)
-}
-
-/// `d + 1` in the last digit (decimal string); `None` when it carries out of its length.
-fn increment(d: &str) -> Option<String> {
-    let mut b = d.as_bytes().to_vec();
-    for i in (0..b.len()).rev() {
-        if b[i] == b'9' {
-            b[i] = b'0';
-        } else {
-            b[i] += 1;
-            return String::from_utf8(b).ok();
-        }
-    }
-    None
+    let mut s = String::new();
+    crate::cmd::risk::push_f64(&mut s, f);
+    s
 }
 
 /// Whether a plain scalar with this text would be read back as something other than a
@@ -515,7 +434,7 @@ mod tests {
             (123456789012345680.0, "1.2345678901234568e+17"),
             (f64::from(0.1f32), "0.10000000149011612"),
             // An exact tie between ...562 and ...563: Python takes the even digit.
-            (2.31339263916015625, "2.3133926391601562"),
+            (f64::from(2.313_392_6_f32), "2.3133926391601562"),
             (f64::INFINITY, ".inf"),
             (f64::NEG_INFINITY, "-.inf"),
             (f64::NAN, ".nan"),
