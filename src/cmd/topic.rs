@@ -379,10 +379,16 @@ fn echo(a: EchoArgs) -> anyhow::Result<()> {
             Some(parts)
         }
     };
+    let given = a
+        .message_type
+        .as_deref()
+        .map(|t| topic_type(Some(t), &a.topic, &[]))
+        .transpose()?;
     let (ctx, mut node, shutdown) = open()?;
     let topic = node
         .resolve_topic(&a.topic)
         .map_err(|e| usage(format!("topic `{}`: {e}", a.topic)))?;
+    // With the type given, discovery is only waited for to see the publishers' QoS.
     let type_until = end.unwrap_or_else(|| Instant::now() + TYPE_WAIT);
     let found = wait_for_writers(&ctx, &topic, type_until, &shutdown);
     if shutdown.is_requested() {
@@ -391,7 +397,10 @@ fn echo(a: EchoArgs) -> anyhow::Result<()> {
     if found.is_empty() && a.message_type.is_none() && end.is_some_and(|e| Instant::now() >= e) {
         return Ok(()); // --timeout passed while waiting: as ros2, not an error.
     }
-    let codec = topic_type(a.message_type.as_deref(), &topic, &found)?;
+    let codec = match given {
+        Some(c) => c,
+        None => topic_type(None, &topic, &found)?,
+    };
     let specs = Specs::parse(codec.type_name, codec.schema_text).map_err(anyhow::Error::msg)?;
     let path: Vec<&str> = field.iter().flatten().map(String::as_str).collect();
     // Check the field on the type's shape before subscribing: a misspelt field is an error
@@ -527,10 +536,18 @@ fn hz(a: HzArgs) -> anyhow::Result<()> {
         return Err(usage("--window 0: must be at least 1".into()));
     }
     let end = deadline(a.timeout)?;
+    let given = a
+        .message_type
+        .as_deref()
+        .map(|t| topic_type(Some(t), &a.topic, &[]))
+        .transpose()?;
     let (ctx, mut node, shutdown) = open()?;
     let topic = node
         .resolve_topic(&a.topic)
         .map_err(|e| usage(format!("topic `{}`: {e}", a.topic)))?;
+    if let Some(codec) = given {
+        return hz_loop(&mut node, &topic, codec, a.window, end, &shutdown);
+    }
     let found = wait_for_writers(
         &ctx,
         &topic,
@@ -544,9 +561,20 @@ fn hz(a: HzArgs) -> anyhow::Result<()> {
     {
         return Ok(());
     }
-    let codec = topic_type(a.message_type.as_deref(), &topic, &found)?;
+    let codec = topic_type(None, &topic, &found)?;
+    hz_loop(&mut node, &topic, codec, a.window, end, &shutdown)
+}
+
+fn hz_loop(
+    node: &mut NodeHandle,
+    topic: &str,
+    codec: Codec,
+    window: usize,
+    end: Option<Instant>,
+    shutdown: &Shutdown,
+) -> anyhow::Result<()> {
     let sub = node
-        .raw_subscription(&topic, codec.type_name, qos::sensor_data())
+        .raw_subscription(topic, codec.type_name, qos::sensor_data())
         .with_context(|| format!("cannot subscribe {topic}"))?;
     let start = Instant::now();
     let mut stats = HzStats::default();
@@ -556,7 +584,7 @@ fn hz(a: HzArgs) -> anyhow::Result<()> {
             return Ok(());
         }
         while let Some(_sample) = sub.take()? {
-            stats.arrival(start.elapsed().as_nanos(), a.window);
+            stats.arrival(start.elapsed().as_nanos(), window);
         }
         if Instant::now() >= next_print {
             next_print += Duration::from_secs(1);

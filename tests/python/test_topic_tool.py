@@ -213,10 +213,14 @@ def run(tmp_path_factory):
             "odom": ["echo", "odom", "--timeout", "5"],  # relative: the root namespace
             "diagnostics": ["echo", "/diagnostics", "--timeout", "7"],
         }
+        # And one with no end but Ctrl-C.
+        captures["sigint"] = ["echo", "/clock"]
         procs = {k: subprocess.Popen([str(RISKMERGE), "topic", *a], env=env(),
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
                  for k, a in captures.items()}
         for k, p in procs.items():
+            if k == "sigint":
+                p.send_signal(signal.SIGINT)
             so, se = p.communicate(timeout=60)
             out[k] = subprocess.CompletedProcess(p.args, p.returncode, so, se)
         out["hz_out"], out["hz_err"] = out["hz"].stdout, out["hz"].stderr
@@ -339,3 +343,23 @@ def test_hz_reports_the_configured_rate(run):
     assert lo <= 1.0 / rate <= hi
     # Several seconds of intervals at that rate are in the window.
     assert window >= 2 * want, window
+
+
+def test_ctrl_c_ends_echo_cleanly(run):
+    res = run["sigint"]
+    assert res.returncode == 0, (res.returncode, res.stderr)
+    docs = documents(res.stdout)  # whole documents only, the last one finished
+    assert len(docs) > 10, len(docs)
+    assert all(set(yaml.safe_load(d)) == {"clock"} for d in docs)
+
+
+def test_unknown_type_and_bad_options_are_exit_2_without_dds():
+    res = topic("echo", "/x", "nope_msgs/msg/Nope", timeout=30)
+    assert res.returncode == 2, res
+    assert "nope_msgs/msg/Nope" in res.stderr and "not one of riskmerge_msgs" in res.stderr
+    res = topic("hz", "/x", "std_msgs/msg/Bogus", timeout=30)
+    assert res.returncode == 2 and "std_msgs/msg/Bogus" in res.stderr, res
+    res = topic("echo", "/x", "--timeout", "0", timeout=30)
+    assert res.returncode == 2 and "--timeout" in res.stderr, res
+    res = topic("echo", "/x", "--field", "..", timeout=30)
+    assert res.returncode == 2 and "--field" in res.stderr, res
