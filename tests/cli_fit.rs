@@ -225,6 +225,29 @@ fn bad_input_names_line_and_column_with_exit_2() {
     let out = run(&["fit", "gaps", "--input", f.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("line 3, column `side`"));
+
+    // The simulation's options on a table read from a file would do nothing: refused.
+    let f = temp("gaps_ok.csv", "side,gap,risk_status\nlead,3,0\nlag,4,1\n");
+    for opt in [
+        ["--hours", "2"],
+        ["--seed", "3"],
+        ["--conditions", "congested"],
+    ] {
+        let out = run(&[
+            "fit",
+            "gaps",
+            "--input",
+            f.to_str().unwrap(),
+            opt[0],
+            opt[1],
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{opt:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("{} applies to --simulate only", opt[0])),
+            "{err}"
+        );
+    }
 }
 
 #[test]

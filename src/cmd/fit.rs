@@ -133,25 +133,21 @@ struct GapsArgs {
     /// Record the gaps in the traffic simulator instead of reading them.
     #[arg(long)]
     simulate: bool,
-    /// Simulated hours per condition (--simulate).
-    #[arg(long, default_value_t = 1.0, requires = "simulate")]
-    hours: f64,
-    /// Traffic conditions to simulate, comma separated (--simulate).
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = "uncongested,near-congested,congested",
-        requires = "simulate"
-    )]
-    conditions: Vec<ConditionArg>,
-    /// Sampling interval of the gaps, s (--simulate; NGSIM's 0.1 s by default).
-    #[arg(long = "sample-interval", default_value_t = 0.1, requires = "simulate")]
-    sample_s: f64,
-    /// Seed of the simulation (--simulate).
-    #[arg(long, default_value_t = 1, requires = "simulate")]
-    seed: u64,
-    /// Write the recorded gaps to this CSV (--simulate).
-    #[arg(long, value_name = "FILE.csv", requires = "simulate")]
+    /// Simulated hours per condition (--simulate only; default 1).
+    #[arg(long)]
+    hours: Option<f64>,
+    /// Traffic conditions to simulate, comma separated (--simulate only; default
+    /// uncongested,near-congested,congested).
+    #[arg(long, value_delimiter = ',')]
+    conditions: Option<Vec<ConditionArg>>,
+    /// Sampling interval of the gaps, s (--simulate only; default NGSIM's 0.1 s).
+    #[arg(long = "sample-interval")]
+    sample_s: Option<f64>,
+    /// Seed of the simulation (--simulate only; default 1).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Write the recorded gaps to this CSV (--simulate only).
+    #[arg(long, value_name = "FILE.csv")]
     save_gaps: Option<PathBuf>,
 }
 
@@ -283,6 +279,31 @@ fn glmm(a: GlmmArgs) -> Result<()> {
 }
 
 fn fit_gaps(a: GapsArgs) -> Result<()> {
+    // The simulation's options do nothing on a table read with --input: refuse them there
+    // (clap's `requires` cannot, as the --simulate flag always has a value).
+    if !a.simulate {
+        for (given, name) in [
+            (a.hours.is_some(), "--hours"),
+            (a.conditions.is_some(), "--conditions"),
+            (a.sample_s.is_some(), "--sample-interval"),
+            (a.seed.is_some(), "--seed"),
+            (a.save_gaps.is_some(), "--save-gaps"),
+        ] {
+            if given {
+                return Err(usage(format!("{name} applies to --simulate only")));
+            }
+        }
+    }
+    let hours = a.hours.unwrap_or(1.0);
+    let sample_s = a.sample_s.unwrap_or(0.1);
+    let seed = a.seed.unwrap_or(1);
+    let conditions = a.conditions.clone().unwrap_or_else(|| {
+        vec![
+            ConditionArg::Uncongested,
+            ConditionArg::NearCongested,
+            ConditionArg::Congested,
+        ]
+    });
     let (records, source, source_json) = match &a.input {
         Some(path) => {
             let table = read(path)?;
@@ -299,14 +320,14 @@ fn fit_gaps(a: GapsArgs) -> Result<()> {
             )
         }
         None => {
-            let conditions: Vec<_> = a.conditions.iter().map(|c| c.condition()).collect();
-            let sim = simgaps::simulate(&conditions, a.hours, a.sample_s, a.seed)?;
+            let conditions: Vec<_> = conditions.iter().map(|c| c.condition()).collect();
+            let sim = simgaps::simulate(&conditions, hours, sample_s, seed)?;
             if let Some(path) = &a.save_gaps {
                 save_gaps(path, &sim.records)?;
             }
             let mut source = format!(
                 "Gaps recorded in the traffic simulator (merge scenario, no AV), every {} s, seed {}:\n",
-                a.sample_s, a.seed
+                sample_s, seed
             );
             for (c, h) in &sim.hours {
                 let n = sim.records.iter().filter(|(rc, _)| rc == c).count();
@@ -319,8 +340,8 @@ fn fit_gaps(a: GapsArgs) -> Result<()> {
             let json = serde_json::json!({
                 "simulated": sim.hours.iter().map(|(c, h)| serde_json::json!({"condition": c.name(), "hours": h}))
                     .collect::<Vec<_>>(),
-                "sample_interval_s": a.sample_s,
-                "seed": a.seed,
+                "sample_interval_s": sample_s,
+                "seed": seed,
                 "early_ends": sim.early_ends,
             });
             (

@@ -42,8 +42,8 @@ pub struct PlayArgs {
     /// graph (at most --wait-timeout seconds; fails if they do not appear).
     #[arg(long, value_name = "N", default_value_t = 0)]
     wait_subscribers: usize,
-    /// Limit of --wait-subscribers, seconds.
-    #[arg(long, default_value_t = 30.0)]
+    /// Limit of --wait-subscribers, seconds (only with --wait-subscribers).
+    #[arg(long, default_value_t = 30.0, requires = "wait_subscribers")]
     wait_timeout: f64,
     /// Node name of the player.
     #[arg(long, default_value = "riskmerge_bag_player")]
