@@ -212,6 +212,8 @@ def run(tmp_path_factory):
             "merge": ["echo", "/risk/merge", "--timeout", "6"],
             "odom": ["echo", "odom", "--timeout", "5"],  # relative: the root namespace
             "diagnostics": ["echo", "/diagnostics", "--timeout", "7"],
+            # Latched (transient local): published once at start, long before this echo.
+            "tf_static": ["echo", "/tf_static", "--once", "--timeout", "20"],
         }
         # And one with no end but Ctrl-C.
         captures["sigint"] = ["echo", "/clock"]
@@ -363,3 +365,13 @@ def test_unknown_type_and_bad_options_are_exit_2_without_dds():
     assert res.returncode == 2 and "--timeout" in res.stderr, res
     res = topic("echo", "/x", "--field", "..", timeout=30)
     assert res.returncode == 2 and "--field" in res.stderr, res
+
+
+def test_echo_takes_a_latched_topic_as_ros2_does(run):
+    """Every /tf_static publisher offers transient local, so echo asks for it (ros2 topic
+    echo's rule) and gets the transforms published before it started."""
+    res = run["tf_static"]
+    assert res.returncode == 0, res.stderr
+    (doc,) = documents(res.stdout)
+    store, msgs = recorded(run["bag"], "/tf_static")
+    assert doc in {message_to_yaml(m, store) for m in msgs}, doc
