@@ -345,6 +345,37 @@ fn select<'v>(v: &'v Value, path: &[&str]) -> Result<&'v Value, String> {
     Ok(cur)
 }
 
+/// The type's `.msg` definitions, after checking `--field` (`path`, empty for none) on the
+/// type's shape: a misspelt field or an array is an error before subscribing, not at the
+/// first message.
+fn checked_field(codec: &Codec, path: &[&str]) -> anyhow::Result<Specs> {
+    let specs = Specs::parse(codec.type_name, codec.schema_text).map_err(anyhow::Error::msg)?;
+    if path.is_empty() {
+        return Ok(specs);
+    }
+    let shape = specs.annotate(codec.default_value().map_err(anyhow::Error::msg)?);
+    let sel = select(&shape, path).map_err(|e| {
+        usage(format!(
+            "--field {}: {e} ({})",
+            path.join("."),
+            codec.type_name
+        ))
+    })?;
+    if let Value::Seq(_, kind) = sel {
+        let element = kind
+            .element
+            .map_or_else(|| "message".to_owned(), |p| p.to_string());
+        return Err(usage(format!(
+            "--field {}: selects an array ({element}{}); ros2 topic echo prints arrays as \
+             Python objects (array.array / numpy / list) whose text this tool does not \
+             reproduce: select a message or a scalar field",
+            path.join("."),
+            if kind.fixed { "[N]" } else { "[]" }
+        )));
+    }
+    Ok(specs)
+}
+
 /// The text `ros2 topic echo` prints for one (selected) value.
 fn echo_text(v: Value, truncate: Option<usize>) -> Option<String> {
     match v {
@@ -384,6 +415,10 @@ fn echo(a: EchoArgs) -> anyhow::Result<()> {
         .as_deref()
         .map(|t| topic_type(Some(t), &a.topic, &[]))
         .transpose()?;
+    if let Some(c) = &given {
+        let path: Vec<&str> = field.iter().flatten().map(String::as_str).collect();
+        checked_field(c, &path)?;
+    }
     let (ctx, mut node, shutdown) = open()?;
     let topic = node
         .resolve_topic(&a.topic)
@@ -401,28 +436,8 @@ fn echo(a: EchoArgs) -> anyhow::Result<()> {
         Some(c) => c,
         None => topic_type(None, &topic, &found)?,
     };
-    let specs = Specs::parse(codec.type_name, codec.schema_text).map_err(anyhow::Error::msg)?;
     let path: Vec<&str> = field.iter().flatten().map(String::as_str).collect();
-    // Check the field on the type's shape before subscribing: a misspelt field is an error
-    // now, not at the first message.
-    if field.is_some() {
-        let shape = specs.annotate(codec.default_value().map_err(anyhow::Error::msg)?);
-        let sel = select(&shape, &path).map_err(|e| {
-            usage(format!(
-                "--field {}: {e} ({})",
-                path.join("."),
-                codec.type_name
-            ))
-        })?;
-        if matches!(sel, Value::Seq(..)) {
-            return Err(usage(format!(
-                "--field {}: selects an array; ros2 topic echo prints arrays as Python objects \
-                 (array.array / numpy) whose text this tool does not reproduce: select a \
-                 message or a scalar field",
-                path.join(".")
-            )));
-        }
-    }
+    let specs = checked_field(&codec, &path)?;
     let q = echo_qos(&a, &found);
     log::debug!(
         "subscribing {topic} ({}), {}",

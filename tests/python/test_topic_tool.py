@@ -365,6 +365,11 @@ def test_unknown_type_and_bad_options_are_exit_2_without_dds():
     assert res.returncode == 2 and "--timeout" in res.stderr, res
     res = topic("echo", "/x", "--field", "..", timeout=30)
     assert res.returncode == 2 and "--field" in res.stderr, res
+    # A field that does not exist, or an array, with the type given: refused at once.
+    res = topic("echo", "/x", "nav_msgs/msg/Odometry", "--field", "pose.pose.nope", timeout=30)
+    assert res.returncode == 2 and "no field `nope` in `pose.pose`" in res.stderr, res
+    res = topic("echo", "/x", "nav_msgs/msg/Odometry", "--field", "pose.covariance", timeout=30)
+    assert res.returncode == 2 and "selects an array (float64[N])" in res.stderr, res
 
 
 def test_echo_takes_a_latched_topic_as_ros2_does(run):
