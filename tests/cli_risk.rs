@@ -362,3 +362,57 @@ fn errors_after_many_rows_keep_the_right_line() {
             .all(|l| l == out.lines().nth(1).unwrap_or_default())
     );
 }
+
+/// `--help` of `risk prior` / `risk posterior` lists the columns each model needs: a CSV with
+/// exactly those columns is enough, and one without any of them is refused naming it.
+#[test]
+fn help_lists_the_columns_each_model_needs() {
+    for (cmd, select) in [
+        ("prior", vec!["--model", "merge-lead"]),
+        ("prior", vec!["--model", "merge-lag"]),
+        ("prior", vec!["--model", "lc-t1"]),
+        ("prior", vec!["--model", "lc-t2"]),
+        ("posterior", vec!["--side", "lead"]),
+        ("posterior", vec!["--side", "lag"]),
+    ] {
+        let help = stdout(&run(&["risk", cmd, "--help"]));
+        let label = if cmd == "prior" {
+            select[1].to_owned()
+        } else {
+            select.join(" ")
+        };
+        let line = help
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("{label}: needs ")))
+            .unwrap_or_else(|| panic!("no columns line for {label} in:\n{help}"));
+        let needs: Vec<&str> = line
+            .split_once(": needs ")
+            .and_then(|(_, rest)| rest.split_once("; adds"))
+            .map(|(cols, _)| cols.split(", ").collect())
+            .expect("`needs A, B; adds C`");
+        assert!(!needs.is_empty(), "{line}");
+        let row = vec!["1.5"; needs.len()].join(",");
+        let f = temp(
+            &format!("needs_{cmd}_{}.csv", select[1]),
+            &format!("{}\n{row}\n", needs.join(",")),
+        );
+        let mut args = vec!["risk", cmd, "--input", f.to_str().unwrap()];
+        args.extend(&select);
+        stdout(&run(&args));
+        // Without the last listed column: exit 2 naming it.
+        let f = temp(
+            &format!("missing_{cmd}_{}.csv", select[1]),
+            &format!(
+                "{}\n{}\n",
+                needs[..needs.len() - 1].join(","),
+                vec!["1.5"; needs.len() - 1].join(",")
+            ),
+        );
+        let mut args = vec!["risk", cmd, "--input", f.to_str().unwrap()];
+        args.extend(&select);
+        let out = run(&args);
+        assert_eq!(out.status.code(), Some(2), "{label}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needs[needs.len() - 1]), "{label}: {err}");
+    }
+}
