@@ -31,6 +31,12 @@ use value::{Codec, Specs, Value};
 
 /// Arguments of `riskmerge topic`.
 #[derive(Debug, Args)]
+#[command(
+    after_help = "Domain and discovery from ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE \
+(or ROS_LOCALHOST_ONLY), ROS_STATIC_PEERS, as the nodes read them. Exit status: 0 when ended by \
+--once, --timeout or Ctrl-C; 2 for bad input (topic name, unknown type, --field naming no field, \
+bad option); 1 otherwise (no publisher to take the type from, DDS errors)."
+)]
 pub struct TopicArgs {
     #[command(subcommand)]
     cmd: TopicCmd,
@@ -67,14 +73,14 @@ enum TopicCmd {
     /// Print each message of a topic as `ros2 topic echo` does (YAML, `---` after each).
     ///
     /// Needs: a publisher on the topic (its type is taken from discovery, within 5 s) or
-    /// TYPE; the type must be one of riskmerge_msgs' generated types (the suite's messages
+    /// MESSAGE_TYPE; the type must be one of riskmerge_msgs' generated types (the suite's messages
     /// and the standard ones it uses). QoS as ros2 topic echo chooses it: best effort and
     /// volatile (sensor data, depth 5), reliable when every publisher offers reliable,
     /// transient local when every publisher offers it; --qos-* override that.
     Echo(EchoArgs),
     /// Print the topic's receive rate once a second as `ros2 topic hz` does.
     ///
-    /// Needs: a publisher on the topic (discovered within 5 s) or TYPE. Subscribes best
+    /// Needs: a publisher on the topic (discovered within 5 s) or MESSAGE_TYPE. Subscribes best
     /// effort (sensor data QoS, as ros2 topic hz); intervals between arrivals, wall clock.
     Hz(HzArgs),
 }
