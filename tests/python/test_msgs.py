@@ -180,12 +180,17 @@ def test_std_copies_match_ros2_jazzy():
     store = make_store(msg_files())
     jazzy = get_typestore(Stores.ROS2_JAZZY)
     std_names = [n for n in msg_files() if not n.startswith('riskmerge_msgs/')]
-    # Only radar_msgs and ackermann_msgs (copied verbatim from upstream) are not in the store.
+    # Only radar_msgs, ackermann_msgs and Autoware's packages (copied verbatim from upstream)
+    # are not in the store.
     missing = {n for n in std_names if n not in jazzy.fielddefs}
-    assert {n.split('/')[0] for n in missing} <= {'radar_msgs', 'ackermann_msgs'}
+    assert {n.split('/')[0] for n in missing} <= {'radar_msgs', 'ackermann_msgs', *AUTOWARE}
     assert len(std_names) - len(missing) >= 25
     # The ego state and frames (issue 16 item 5) are among the types checked here.
-    for name in ('nav_msgs/msg/Odometry', 'tf2_msgs/msg/TFMessage',
+    # The geometry_msgs Autoware's messages need are Jazzy's too (issue 16 item 6).
+    for name in ('geometry_msgs/msg/AccelWithCovariance',
+                 'geometry_msgs/msg/AccelWithCovarianceStamped', 'geometry_msgs/msg/Polygon',
+                 'geometry_msgs/msg/Point32',
+                 'nav_msgs/msg/Odometry', 'tf2_msgs/msg/TFMessage',
                  'geometry_msgs/msg/PoseWithCovariance', 'geometry_msgs/msg/TwistWithCovariance',
                  'geometry_msgs/msg/Transform', 'geometry_msgs/msg/TransformStamped'):
         assert name in std_names and name not in missing, name
@@ -196,6 +201,50 @@ def test_std_copies_match_ros2_jazzy():
         ours_consts = {(c[0], c[2]) for c in store.fielddefs[name][0]}
         assert ours_consts == {(c[0], c[2]) for c in jazzy.fielddefs[name][0]}, name
         assert store.hash_rihs01(name) == jazzy.hash_rihs01(name), name
+
+
+# Autoware's interfaces (issue 16 item 6): verbatim copies of autowarefoundation/autoware_msgs
+# at this commit (also named in msgs/README.md). rosbags has no Autoware store, so their
+# hashes are checked against rosbags' computation from the same files
+# (test_hashes_match_rosbags, test_cdr_bytes_match_rosbags) and their fields here against
+# the upstream definitions as written in the Autoware documentation.
+AUTOWARE = ('autoware_perception_msgs', 'autoware_control_msgs')
+AUTOWARE_COMMIT = '7025d8f7df0ead43037d86f8a4ffda8b397d0293'
+AUTOWARE_FIELDS = {
+    'autoware_perception_msgs/msg/PredictedObjects': ['header', 'objects'],
+    'autoware_perception_msgs/msg/PredictedObject': [
+        'object_id', 'existence_probability', 'classification', 'kinematics', 'shape'],
+    'autoware_perception_msgs/msg/PredictedObjectKinematics': [
+        'initial_pose_with_covariance', 'initial_twist_with_covariance',
+        'initial_acceleration_with_covariance', 'predicted_paths'],
+    'autoware_perception_msgs/msg/PredictedPath': ['path', 'time_step', 'confidence'],
+    'autoware_perception_msgs/msg/ObjectClassification': ['label', 'probability'],
+    'autoware_perception_msgs/msg/Shape': ['type', 'footprint', 'dimensions'],
+    'autoware_control_msgs/msg/Control': ['stamp', 'control_time', 'lateral', 'longitudinal'],
+    'autoware_control_msgs/msg/Lateral': [
+        'stamp', 'control_time', 'steering_tire_angle', 'steering_tire_rotation_rate',
+        'is_defined_steering_tire_rotation_rate'],
+    'autoware_control_msgs/msg/Longitudinal': [
+        'stamp', 'control_time', 'velocity', 'acceleration', 'jerk', 'is_defined_acceleration',
+        'is_defined_jerk'],
+}
+
+
+def test_autoware_types_are_generated_with_their_upstream_fields():
+    by_name = {s['type_name']: s for s in run_samples()}
+    files = msg_files()
+    store = make_store(files)
+    ours = {n for n in files if n.split('/')[0] in AUTOWARE}
+    assert ours == set(AUTOWARE_FIELDS)
+    for name, fields in AUTOWARE_FIELDS.items():
+        assert [f for f, _ in store.fielddefs[name][1]] == fields, name
+        assert by_name[name]['type_hash'] == store.hash_rihs01(name), name
+        assert by_name[name]['dds_type_name'] == name.replace('/msg/', '::msg::dds_::') + '_'
+    consts = {c[0]: c[2] for c in store.fielddefs['autoware_perception_msgs/msg/Shape'][0]}
+    assert consts == {'BOUNDING_BOX': 0, 'CYLINDER': 1, 'POLYGON': 2}
+    labels = store.fielddefs['autoware_perception_msgs/msg/ObjectClassification'][0]
+    assert {c[0]: c[2] for c in labels}['CAR'] == 1 and len(labels) == 12
+    assert AUTOWARE_COMMIT in (MSGS / 'README.md').read_text(encoding='utf-8')
 
 
 def test_hashes_match_rosbags(samples, store):
