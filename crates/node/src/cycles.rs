@@ -23,7 +23,9 @@
 
 use std::time::{Duration, Instant};
 
+use riskmerge_msgs::autoware_perception_msgs::msg::PredictedObjects;
 use riskmerge_msgs::builtin_interfaces::msg::Time;
+use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::riskmerge_msgs::msg::{MergeRisk, PlannerState, Surroundings};
 use riskmerge_msgs::rosgraph_msgs::msg::Clock as ClockMsg;
 use riskmerge_ros::{RosSubscription, Shutdown};
@@ -60,6 +62,20 @@ impl Stamped for MergeRisk {
 }
 
 impl Stamped for PlannerState {
+    fn stamp(&self) -> &Time {
+        &self.header.stamp
+    }
+}
+
+/// The ego state a stack publishes (`autoware_adapter`'s secondary input).
+impl Stamped for Odometry {
+    fn stamp(&self) -> &Time {
+        &self.header.stamp
+    }
+}
+
+/// A stack's object list (`autoware_adapter`'s cycles).
+impl Stamped for PredictedObjects {
     fn stamp(&self) -> &Time {
         &self.header.stamp
     }

@@ -103,16 +103,67 @@ pub fn occupies(map: &MapConfig, y: f64, half_width: f64, lane: u8) -> bool {
         && (y - f64::from(lane) * w).abs() < w / 2.0 + half_width
 }
 
-fn perceived(t: &TrackEstimate, gap: f64, ego: &EgoView) -> PerceivedVehicle {
-    let (x, y) = rotate(t.s, t.l, -ego.heading);
-    PerceivedVehicle {
-        present: true,
-        track_id: t.id,
-        gap_m: gap,
-        speed_mps: ego.speed_along + t.vs,
-        accel_mps2: ego.accel + t.a_s,
-        relative_position: Point { x, y, z: 0.0 },
-        length_m: t.length,
+/// What the role assignment needs of one neighbour, whatever produced it (perception's
+/// radar tracks here; a stack's object list in `riskmerge_autoware_adapter`): its place
+/// relative to the AV in the road frame, which lanes it is in, and how it is reported.
+pub trait Neighbour {
+    /// Identifier (ties between equal `s` go to the smaller).
+    fn id(&self) -> u32;
+    /// Road-frame longitudinal offset of its centre from the AV's centre (m).
+    fn s(&self) -> f64;
+    /// Longitudinal speed relative to the AV's speed along the road (m/s).
+    fn vs(&self) -> f64;
+    /// Lateral speed relative to the AV's (m/s, positive to the left).
+    fn vl(&self) -> f64;
+    /// Whether it is in `lane` of `map` (the AV at road-frame lateral position `ego.y`).
+    fn in_lane(&self, map: &MapConfig, ego: &EgoView, lane: u8) -> bool;
+    /// The message for it, `ahead` of the AV (`s ≥ 0`) or behind.
+    fn perceived(&self, ego: &EgoView, ahead: bool) -> PerceivedVehicle;
+    /// Whether its centre is before road-frame `end_x` (the AV's centre at `ego_x`).
+    fn before(&self, ego_x: f64, end_x: f64) -> bool {
+        ego_x + self.s() <= end_x
+    }
+}
+
+/// A radar track with the vehicle width perception assumes for all of them.
+struct Track<'a> {
+    t: &'a TrackEstimate,
+    half_width: f64,
+}
+
+impl Neighbour for Track<'_> {
+    fn id(&self) -> u32 {
+        self.t.id
+    }
+    fn s(&self) -> f64 {
+        self.t.s
+    }
+    fn vs(&self) -> f64 {
+        self.t.vs
+    }
+    fn vl(&self) -> f64 {
+        self.t.vl
+    }
+    fn in_lane(&self, map: &MapConfig, ego: &EgoView, lane: u8) -> bool {
+        occupies(map, ego.y + self.t.l, self.half_width, lane)
+    }
+    fn perceived(&self, ego: &EgoView, ahead: bool) -> PerceivedVehicle {
+        let t = self.t;
+        let gap = if ahead {
+            t.s - t.length / 2.0 - ego.length / 2.0
+        } else {
+            -t.s - t.length / 2.0 - ego.length / 2.0
+        };
+        let (x, y) = rotate(t.s, t.l, -ego.heading);
+        PerceivedVehicle {
+            present: true,
+            track_id: t.id,
+            gap_m: gap,
+            speed_mps: ego.speed_along + t.vs,
+            accel_mps2: ego.accel + t.a_s,
+            relative_position: Point { x, y, z: 0.0 },
+            length_m: t.length,
+        }
     }
 }
 
@@ -125,13 +176,26 @@ pub fn assign(
     neighbour_width_m: f64,
     far: FarLane,
 ) -> Roles {
-    let hw = neighbour_width_m / 2.0;
-    let ahead_where = |lane: u8, keep: &dyn Fn(&TrackEstimate) -> bool| {
+    let half_width = neighbour_width_m / 2.0;
+    let tracks: Vec<Track<'_>> = tracks.iter().map(|t| Track { t, half_width }).collect();
+    assign_neighbours(map, &tracks, ego, target, far)
+}
+
+/// Name the neighbours (the rules of the module docs; lane membership is each
+/// neighbour's [`Neighbour::in_lane`]).
+pub fn assign_neighbours<N: Neighbour>(
+    map: &MapConfig,
+    tracks: &[N],
+    ego: &EgoView,
+    target: Option<u8>,
+    far: FarLane,
+) -> Roles {
+    let ahead_where = |lane: u8, keep: &dyn Fn(&N) -> bool| {
         tracks
             .iter()
-            .filter(|t| occupies(map, ego.y + t.l, hw, lane) && t.s >= 0.0 && keep(t))
-            .min_by(|a, b| a.s.total_cmp(&b.s).then(a.id.cmp(&b.id)))
-            .map(|t| perceived(t, t.s - t.length / 2.0 - ego.length / 2.0, ego))
+            .filter(|t| t.in_lane(map, ego, lane) && t.s() >= 0.0 && keep(t))
+            .min_by(|a, b| a.s().total_cmp(&b.s()).then(a.id().cmp(&b.id())))
+            .map(|t| t.perceived(ego, true))
             .unwrap_or_default()
     };
     let ahead = |lane: u8| ahead_where(lane, &|_| true);
@@ -142,15 +206,15 @@ pub fn assign(
     if let Some(k) = target {
         out.lead = ahead(k);
     }
-    let behind_where = |lane: u8, keep: &dyn Fn(&TrackEstimate) -> bool| {
-        let mut v: Vec<&TrackEstimate> = tracks
+    let behind_where = |lane: u8, keep: &dyn Fn(&N) -> bool| {
+        let mut v: Vec<&N> = tracks
             .iter()
-            .filter(|t| occupies(map, ego.y + t.l, hw, lane) && t.s < 0.0 && keep(t))
+            .filter(|t| t.in_lane(map, ego, lane) && t.s() < 0.0 && keep(t))
             .collect();
-        v.sort_by(|a, b| b.s.total_cmp(&a.s).then(a.id.cmp(&b.id)));
+        v.sort_by(|a, b| b.s().total_cmp(&a.s()).then(a.id().cmp(&b.id())));
         v.into_iter()
             .take(2)
-            .map(|t| perceived(t, -t.s - t.length / 2.0 - ego.length / 2.0, ego))
+            .map(|t| t.perceived(ego, false))
             .collect::<Vec<_>>()
     };
     let behind = |lane: u8| behind_where(lane, &|_| true);
@@ -164,9 +228,9 @@ pub fn assign(
             // speed added back to the relative one).
             let towards = if k < f { -1.0 } else { 1.0 };
             let ego_lateral = ego.speed_along * ego.heading.tan();
-            let moving_in = |t: &TrackEstimate| towards * (t.vl + ego_lateral) > far.lateral_mps;
-            out.far_lead = ahead_where(f, &|t| moving_in(t) || -t.vs > far.closing_mps);
-            out.far_lag = behind_where(f, &|t| moving_in(t) || t.vs > far.closing_mps)
+            let moving_in = |t: &N| towards * (t.vl() + ego_lateral) > far.lateral_mps;
+            out.far_lead = ahead_where(f, &|t| moving_in(t) || -t.vs() > far.closing_mps);
+            out.far_lag = behind_where(f, &|t| moving_in(t) || t.vs() > far.closing_mps)
                 .into_iter()
                 .next()
                 .unwrap_or_default();
@@ -175,7 +239,7 @@ pub fn assign(
     if let (Some(end), Some(x), 1, 0) = (map.merge_end_x_m, ego.x, ego.lane, map.lowest_lane)
         && x + ego.length / 2.0 <= end
     {
-        out.merging = ahead_where(0, &|t| x + t.s <= end);
+        out.merging = ahead_where(0, &|t| t.before(x, end));
     }
     out
 }
