@@ -110,6 +110,7 @@ fn map(
 
 /// The registry: every node's config, once.
 fn entries() -> anyhow::Result<Vec<Entry>> {
+    use riskmerge_autoware_adapter::AdapterConfig;
     use riskmerge_control::ControllerConfig;
     use riskmerge_map::MapConfig;
     use riskmerge_node::params::SuiteParams;
@@ -143,6 +144,11 @@ fn entries() -> anyhow::Result<Vec<Entry>> {
             "config/perception.param.yaml",
             "nodes/perception/schema/perception.schema.json",
             "nodes/perception/README.md",
+        )?,
+        node::<AdapterConfig>(
+            "config/autoware_adapter.param.yaml",
+            "nodes/autoware_adapter/schema/autoware_adapter.schema.json",
+            "nodes/autoware_adapter/README.md",
         )?,
         node::<SensorsConfig>(
             "config/sensors.param.yaml",

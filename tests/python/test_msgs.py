@@ -206,8 +206,8 @@ def test_std_copies_match_ros2_jazzy():
 # Autoware's interfaces (issue 16 item 6): verbatim copies of autowarefoundation/autoware_msgs
 # at this commit (also named in msgs/README.md). rosbags has no Autoware store, so their
 # hashes are checked against rosbags' computation from the same files
-# (test_hashes_match_rosbags, test_cdr_bytes_match_rosbags) and their fields here against
-# the upstream definitions as written in the Autoware documentation.
+# (test_hashes_match_rosbags, test_cdr_bytes_match_rosbags), and their field lists here
+# against the upstream files' (restated by hand from that commit).
 AUTOWARE = ('autoware_perception_msgs', 'autoware_control_msgs')
 AUTOWARE_COMMIT = '7025d8f7df0ead43037d86f8a4ffda8b397d0293'
 AUTOWARE_FIELDS = {

@@ -26,13 +26,17 @@ import test_bags as bags
 REPO = Path(__file__).resolve().parents[2]
 CONFIG = REPO / "config"
 NODES = ["sim_bridge", "perception", "risk_assessment", "planner", "controller", "recorder",
-         "fault_injector"]
+         "fault_injector", "autoware_adapter"]
 # The node's own section of its shipped parameter file (the recorder reads no suite file).
 OWN = {"sim_bridge": "sim_bridge.param.yaml", "perception": "perception.param.yaml",
        "risk_assessment": "risk_assessment.param.yaml", "planner": "planner.param.yaml",
-       "controller": "controller.param.yaml", "recorder": "recorder.param.yaml"}
-SUITE_NODES = ["sim_bridge", "perception", "risk_assessment", "planner", "controller"]
-MAP_NODES = ["sim_bridge", "perception", "planner", "controller"]
+       "controller": "controller.param.yaml", "recorder": "recorder.param.yaml",
+       "autoware_adapter": "autoware_adapter.param.yaml"}
+SUITE_NODES = ["sim_bridge", "perception", "risk_assessment", "planner", "controller",
+               "autoware_adapter"]
+MAP_NODES = ["sim_bridge", "perception", "planner", "controller", "autoware_adapter"]
+# Nodes whose inputs come from outside the suite (Autoware's topics), not from another node.
+EXTERNAL_INPUTS = {"fault_injector", "autoware_adapter"}
 
 
 def flat(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -123,7 +127,7 @@ def test_the_helps_cover_every_topic_of_a_recorded_run(helps: dict[str, str]) ->
         assert not ty or outs[topic] == ty, (topic, outs[topic], ty)
     # Everything a node reads, another node publishes.
     for n in NODES:
-        if n == "fault_injector":
+        if n in EXTERNAL_INPUTS:
             continue
         for d, topic, ty in topics_of(helps[n]):
             if d == "in":
