@@ -39,6 +39,7 @@ fn a_hand_edited_default_is_reported_with_the_regenerate_command() {
         "nodes/planner/README.md",
         "nodes/control/README.md",
         "nodes/perception/README.md",
+        "nodes/autoware_adapter/README.md",
         "crates/sensors/README.md",
         "nodes/sim_bridge/README.md",
         "nodes/recorder/README.md",
