@@ -123,6 +123,10 @@ pub fn render(h: &NodeHelp) -> String {
          a value out of its range is an error naming the key and where it was set (exit 2). \
          rclcpp's `qos_overrides./TOPIC.publisher|subscription.reliability|durability|history|depth` \
          set the QoS of any topic below (its resolved name, after remapping). \
+         At run time `ros2 param list|get|describe NODE` show the values loaded (the \
+         rcl_interfaces parameter services, rmw_cyclonedds_cpp's request/reply mapping); \
+         every parameter is read-only: `ros2 param set` is refused with the reason (restart \
+         with -p KEY:=VALUE). \
          Exit status: 0 after a normal stop (SIGINT/SIGTERM or the end of the run), 1 on a \
          run-time failure, 2 on bad arguments, parameters or environment.",
         WIDTH,

@@ -13,11 +13,13 @@
 //! node's config denies unknown keys, so a misspelt key is still an error naming its file
 //! and line. No node reads another node's entries.
 
+use riskmerge_params::doc::{self, ParamDoc};
 use riskmerge_params::{
     Checker, NodeConfig, Origin, ParamError, ParamFile, ParamSet, ParamValue, Range, RosArgs,
     from_params,
 };
-use riskmerge_ros::{NodeHandle, QosOverrides};
+use riskmerge_ros::{NodeHandle, ParameterTable, QosOverrides};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// How simulated time advances.
@@ -61,19 +63,25 @@ impl SuiteParams {
     /// and `suite.*`.
     pub fn doc() -> Result<riskmerge_params::doc::NodeDoc, ParamError> {
         Ok(
-            riskmerge_params::doc::describe_shared(&SuiteParams::default(), "suite")?.with_leading(
-                riskmerge_params::doc::ParamDoc {
-                    key: "use_sim_time".into(),
-                    value: ParamValue::Bool(true),
-                    unit: None,
-                    allowed: Vec::new(),
-                    choices: Vec::new(),
-                    description: "Node time = /clock (published by sim_bridge); the launch \
-                                  scripts pass this file to every node."
-                        .into(),
-                },
-            ),
+            riskmerge_params::doc::describe_shared(&SuiteParams::default(), "suite")?
+                .with_leading(use_sim_time_doc(true, USE_SIM_TIME_DESCRIPTION)),
         )
+    }
+}
+
+/// What `use_sim_time` means for a node of the suite (the parameter file's comment and
+/// what `ros2 param describe` says).
+pub const USE_SIM_TIME_DESCRIPTION: &str = "Node time = /clock (published by sim_bridge); the launch scripts pass this file to every node.";
+
+/// `use_sim_time` = `value`, documented as `description`.
+pub fn use_sim_time_doc(value: bool, description: &str) -> ParamDoc {
+    ParamDoc {
+        key: "use_sim_time".into(),
+        value: ParamValue::Bool(value),
+        unit: None,
+        allowed: Vec::new(),
+        choices: Vec::new(),
+        description: description.into(),
     }
 }
 
@@ -102,6 +110,23 @@ pub struct Loaded<C, S = SuiteParams> {
     /// them to the node ([`riskmerge_ros::NodeHandle::set_qos_overrides`]) before it creates
     /// its publishers and subscriptions.
     pub qos_overrides: QosOverrides,
+}
+
+impl<C: NodeConfig + JsonSchema, S: NodeConfig + JsonSchema> Loaded<C, S> {
+    /// The parameters node `fqn` serves on its parameter services
+    /// ([`NodeHandle::serve_parameters`]): its own config, `suite.*` and `use_sim_time`,
+    /// with the values it runs with (after the files and `-p`, validated) and the
+    /// descriptions and ranges of their types. A node that uses the map adds it
+    /// ([`serve_group`] with [`MAP_GROUP`]).
+    pub fn parameter_table(&self, fqn: &str) -> Result<ParameterTable, ParamError> {
+        let mut table = served(fqn, &self.config)?;
+        serve_group(&mut table, &self.suite, SUITE_GROUP)?;
+        table.extend_docs([&use_sim_time_doc(
+            self.use_sim_time,
+            USE_SIM_TIME_DESCRIPTION,
+        )]);
+        Ok(table)
+    }
 }
 
 impl<C, S> Loaded<C, S> {
@@ -285,6 +310,36 @@ pub fn shipped_defaults<C: NodeConfig + Default>() -> Result<(String, String), P
     ))
 }
 
+/// The table of node `fqn` serving `config` (a node's own parameters, keys as in its
+/// section), documented by its type ([`doc::describe`]: doc comments, `validate` ranges).
+pub fn served<C: NodeConfig + JsonSchema>(
+    fqn: &str,
+    config: &C,
+) -> Result<ParameterTable, ParamError> {
+    let mut table = ParameterTable::new(fqn);
+    serve_own(&mut table, config)?;
+    Ok(table)
+}
+
+/// Adds `config`'s parameters (keys as in the node's section) to `table`.
+pub fn serve_own<C: NodeConfig + JsonSchema>(
+    table: &mut ParameterTable,
+    config: &C,
+) -> Result<(), ParamError> {
+    table.extend_docs(&doc::describe(config)?.params);
+    Ok(())
+}
+
+/// Adds the shared group `group.*` (`suite`, `map`) with the values of `value` to `table`.
+pub fn serve_group<G: NodeConfig + JsonSchema>(
+    table: &mut ParameterTable,
+    value: &G,
+    group: &str,
+) -> Result<(), ParamError> {
+    table.extend_docs(&doc::describe_shared(value, group)?.params);
+    Ok(())
+}
+
 /// Marks a value as set on the command line (for overrides built in code).
 pub fn command_line(arg: &str) -> Origin {
     Origin::CommandLine(arg.to_owned())
@@ -295,10 +350,12 @@ mod tests {
     use super::*;
 
     /// A node config of the tests (a stand-in for a stage's config).
-    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
     #[serde(deny_unknown_fields, default)]
     struct Probe {
+        /// The probe's threshold.
         threshold: f64,
+        /// How deep it looks.
         depth: u32,
     }
 
@@ -414,6 +471,63 @@ mod tests {
         assert!(
             e.contains("map.lane_width_m") && e.contains("config/map"),
             "{e}"
+        );
+    }
+
+    #[test]
+    fn the_served_table_is_the_loaded_set() {
+        use riskmerge_ros::param_services::NumericRange;
+        let a = RosArgs::parse([
+            "--ros-args",
+            "-p",
+            "threshold:=0.25",
+            "-p",
+            "use_sim_time:=true",
+            "-p",
+            "suite.rate_hz:=20.0",
+            "-p",
+            "map.lane_width_m:=3.5",
+        ])
+        .unwrap()
+        .0;
+        let l = load_for::<Probe>("/ns/probe", "probe", &a, DEFAULTS).unwrap();
+        let t = l.parameter_table("/ns/probe").unwrap();
+        assert_eq!(t.node(), "/ns/probe");
+        // Its own keys, suite.* and use_sim_time; not the map, which it does not read.
+        assert_eq!(
+            t.names().collect::<Vec<_>>(),
+            [
+                "depth",
+                "suite.clock_mode",
+                "suite.max_future_s",
+                "suite.rate_hz",
+                "threshold",
+                "use_sim_time"
+            ]
+        );
+        let value = |k: &str| t.get(k).map(|s| s.value.clone());
+        assert_eq!(value("threshold"), Some(ParamValue::Double(0.25)));
+        assert_eq!(value("depth"), Some(ParamValue::Integer(4)));
+        assert_eq!(value("suite.rate_hz"), Some(ParamValue::Double(20.0)));
+        assert_eq!(
+            value("suite.clock_mode"),
+            Some(ParamValue::String("lockstep".into()))
+        );
+        assert_eq!(value("use_sim_time"), Some(ParamValue::Bool(true)));
+        let th = t.get("threshold").unwrap();
+        assert_eq!(th.description, "The probe's threshold.");
+        assert_eq!(th.range, Some(NumericRange::Float(0.0, 1.0)));
+        assert_eq!(
+            t.get("use_sim_time").unwrap().description,
+            USE_SIM_TIME_DESCRIPTION
+        );
+        // A node that drives on the map adds it.
+        let mut t = t;
+        let map = riskmerge_map::MapConfig::merge();
+        serve_group(&mut t, &map, MAP_GROUP).unwrap();
+        assert_eq!(
+            t.get("map.lane_width_m").map(|s| s.value.clone()),
+            Some(ParamValue::Double(map.lane_width_m))
         );
     }
 

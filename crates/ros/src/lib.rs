@@ -22,6 +22,8 @@
 //!   endpoints with types and QoS; [`rate`]: fixed-rate loops counting missed deadlines.
 //! - [`setup`]: [`setup_node`] does the start of a node binary in one call.
 //! - [`diagnostics`]: `/diagnostics` checks, rate-limited; [`rosout`]: `/rosout` forwarding.
+//! - [`param_services`]: the `rcl_interfaces` parameter services (`ros2 param
+//!   list|get|describe`, every set refused) serving a node's loaded parameters.
 //!
 //! # A node
 //!
@@ -105,6 +107,7 @@ pub mod graph;
 pub mod logging;
 pub mod names;
 pub mod node;
+pub mod param_services;
 pub mod participant;
 pub mod pubsub;
 pub mod qos;
@@ -123,6 +126,7 @@ pub use env::{DiscoveryRange, EnvError, RosEnv};
 pub use error::RosError;
 pub use names::{NameError, RemapRule, Remapper, remap_rules};
 pub use node::{NodeHandle, RosContext};
+pub use param_services::{ParameterServices, ParameterTable};
 pub use participant::{ParticipantError, create_context};
 pub use pubsub::{RosPublisher, RosSubscription};
 pub use qos_overrides::QosOverrides;

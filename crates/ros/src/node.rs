@@ -13,6 +13,7 @@ use serde::de::DeserializeOwned;
 use crate::env::RosEnv;
 use crate::error::RosError;
 use crate::names::{RemapRule, Remapper, dds_topic_name};
+use crate::param_services::{ParameterServices, ParameterTable};
 use crate::participant::create_context;
 use crate::pubsub::{RosPublisher, RosSubscription};
 use crate::qos_overrides::{Endpoint, QosOverrides};
@@ -86,11 +87,15 @@ impl RosContext {
 /// A ROS 2 node: name, namespace, remapping, and typed publishers/subscriptions.
 ///
 /// `ros2-client`'s background `Spinner` is not run: it would subscribe `/clock` with the
-/// wrong type. Consequently the `rcl_interfaces` parameter services are not offered
-/// (parameters come from files and `--ros-args`, see `riskmerge_params`); `/rosout` is
-/// written by [`crate::rosout`] instead of `ros2-client`'s depth-1 writer.
+/// wrong type. Consequently `ros2-client`'s own `rcl_interfaces` parameter services (which
+/// live in the `Spinner`) are not started; the node serves its loaded parameters itself,
+/// read-only, once given them ([`NodeHandle::serve_parameters`], see
+/// [`crate::param_services`] for why). `/rosout` is written by [`crate::rosout`] instead of
+/// `ros2-client`'s depth-1 writer.
 pub struct NodeHandle {
-    // Field order is drop order: the node before the participant it belongs to.
+    // Field order is drop order: the parameter services (their thread and servers) before
+    // the node, the node before the participant it belongs to.
+    parameter_services: Option<ParameterServices>,
     node: ros2_client::Node,
     remapper: Remapper,
     qos_overrides: QosOverrides,
@@ -126,6 +131,7 @@ impl NodeHandle {
             .new_node(node_name, options)
             .map_err(|e| node_err(e.to_string()))?;
         Ok(Self {
+            parameter_services: None,
             node,
             remapper,
             qos_overrides: QosOverrides::none(),
@@ -173,6 +179,25 @@ impl NodeHandle {
     /// The `ros2-client` node.
     pub fn inner(&self) -> &ros2_client::Node {
         &self.node
+    }
+
+    /// The `ros2-client` node, to create entities on it.
+    pub(crate) fn inner_mut(&mut self) -> &mut ros2_client::Node {
+        &mut self.node
+    }
+
+    /// Starts the node's `rcl_interfaces` parameter services (`ros2 param list|get|describe`;
+    /// every set refused), serving `table` until the node is dropped. A second call
+    /// replaces the table (the services of the first are stopped first).
+    pub fn serve_parameters(&mut self, table: ParameterTable) -> Result<(), RosError> {
+        self.parameter_services = None;
+        self.parameter_services = Some(ParameterServices::start(self, table)?);
+        Ok(())
+    }
+
+    /// Whether the parameter services run.
+    pub fn serves_parameters(&self) -> bool {
+        self.parameter_services.is_some()
     }
 
     /// Sets the node's QoS override parameters (see [`crate::qos_overrides`]): every

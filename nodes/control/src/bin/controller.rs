@@ -27,7 +27,7 @@ use riskmerge_msgs::riskmerge_msgs::msg::{PlannerState, Surroundings};
 use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
 use riskmerge_node::help::{self, Direction, NodeHelp, TopicDoc};
-use riskmerge_node::params::{ClockMode, load, shipped_defaults};
+use riskmerge_node::params::{ClockMode, MAP_GROUP, load, serve_group, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
 use riskmerge_ros::{NodeSetup, RosPublisher, RosTime};
@@ -163,6 +163,9 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let loaded = load::<ControllerConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     ns.node.set_qos_overrides(loaded.qos_overrides.clone());
     let map = loaded.map(&fqn)?;
+    let mut served = loaded.parameter_table(&fqn)?;
+    serve_group(&mut served, &map, MAP_GROUP)?;
+    ns.node.serve_parameters(served)?;
     let stage =
         ControllerStage::new(&loaded.config, &map).map_err(|e| NodeError::stage_config(NAME, e))?;
     let timeout_ns = (loaded.config.fail_safe.planner_timeout_s * 1e9) as i64;

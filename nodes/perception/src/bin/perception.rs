@@ -30,7 +30,7 @@ use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, NoSecondary, Node, Pairing, spin};
 use riskmerge_node::help::{self, Direction, NodeHelp, TopicDoc};
 
-use riskmerge_node::params::{load, shipped_defaults};
+use riskmerge_node::params::{MAP_GROUP, load, serve_group, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
 use riskmerge_perception::{Perception, PerceptionConfig, PerceptionInputs};
@@ -136,7 +136,11 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let (text, text_name) = shipped_defaults::<PerceptionConfig>()?;
     let loaded = load::<PerceptionConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     ns.node.set_qos_overrides(loaded.qos_overrides.clone());
-    let map = loaded.map(&ns.node.fully_qualified_name())?;
+    let fqn = ns.node.fully_qualified_name();
+    let map = loaded.map(&fqn)?;
+    let mut served = loaded.parameter_table(&fqn)?;
+    serve_group(&mut served, &map, MAP_GROUP)?;
+    ns.node.serve_parameters(served)?;
     let cfg = loaded.config;
     let target_lane = cfg.target_lane;
     let stage = Perception::new(cfg, map).map_err(|e| NodeError::stage_config(NAME, e))?;

@@ -32,7 +32,7 @@ use riskmerge_node::NodeError;
 use riskmerge_node::cycles::{Inputs, Node, Pairing, spin};
 use riskmerge_node::help::{self, Direction, NodeHelp, TopicDoc};
 
-use riskmerge_node::params::{ClockMode, load_extra, shipped_defaults};
+use riskmerge_node::params::{ClockMode, load_extra, serve_own, shipped_defaults};
 use riskmerge_node::runtime::Runtime;
 use riskmerge_node::topics;
 use riskmerge_params::RosArgs;
@@ -180,9 +180,12 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         &ns.ros_args,
         (&text, &text_name),
     )?;
-    let cfg = loaded.config;
     ns.node.set_qos_overrides(loaded.qos_overrides.clone());
-    check_gaps(&cfg, &ns.ros_args, &fqn)?;
+    check_gaps(&loaded.config, &ns.ros_args, &fqn)?;
+    let mut served = loaded.parameter_table(&fqn)?;
+    serve_own(&mut served, &own)?;
+    ns.node.serve_parameters(served)?;
+    let cfg = loaded.config;
     let stage =
         PlannerStage::new(cfg, own.stage_config()).map_err(|e| NodeError::stage_config(NAME, e))?;
     let node = &mut ns.node;

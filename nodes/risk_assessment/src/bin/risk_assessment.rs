@@ -72,6 +72,8 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let (text, text_name) = shipped_defaults::<RiskConfig>()?;
     let loaded = load::<RiskConfig>(&ns.node, &ns.ros_args, (&text, &text_name))?;
     ns.node.set_qos_overrides(loaded.qos_overrides.clone());
+    let served = loaded.parameter_table(&ns.node.fully_qualified_name())?;
+    ns.node.serve_parameters(served)?;
     let stage = RiskStage::new(loaded.config).map_err(|e| NodeError::stage_config(NAME, e))?;
     let node = &mut ns.node;
     let input = node.subscription::<Surroundings>(topics::SURROUNDINGS, topics::pipeline())?;

@@ -96,8 +96,10 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
         &ns.ros_args,
         (DEFAULT_PARAM_FILE, DEFAULT_PARAM_FILE_NAME),
     )?;
-    let cfg = loaded.config;
     ns.node.set_qos_overrides(loaded.qos_overrides.clone());
+    let served = loaded.parameter_table(&ns.node.fully_qualified_name())?;
+    ns.node.serve_parameters(served)?;
+    let cfg = loaded.config;
     let node = &mut ns.node;
     let input = node.raw_subscription(&cfg.input_topic, &cfg.msg_type, topics::pipeline())?;
     let output = node.raw_publisher(&cfg.output_topic, &cfg.msg_type, topics::pipeline())?;

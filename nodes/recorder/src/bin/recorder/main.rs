@@ -115,6 +115,14 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    // `ros2 param list|get|describe /recorder`: the loaded config, read-only.
+    let served = riskmerge_node::params::served(&fqn, &config)
+        .map_err(|e| e.to_string())
+        .and_then(|t| setup.node.serve_parameters(t).map_err(|e| e.to_string()));
+    if let Err(e) = served {
+        eprintln!("recorder: parameter services: {e}");
+        return ExitCode::from(1);
+    }
     match run(&mut setup, config) {
         Ok(None) => ExitCode::SUCCESS,
         Ok(Some(e)) | Err(Failure::NoSpace(e)) => {

@@ -114,6 +114,7 @@ fn run(
     node.set_qos_overrides(setup.qos_overrides.clone());
     // The road is the map the nodes were given (`map.*`), else the scenario's shipped map.
     let map = setup.map.clone().unwrap_or_else(|| setup.sim.kind.map());
+    node.serve_parameters(setup.parameter_table(&node.fully_qualified_name(), &map)?)?;
     let mut sim = open_backend(
         setup.sim.backend,
         &setup.sim,

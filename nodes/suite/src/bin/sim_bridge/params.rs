@@ -15,8 +15,13 @@
 
 use riskmerge_map::MapConfig;
 use riskmerge_node::NodeError;
-use riskmerge_node::params::{SuiteParams, merged, shipped_defaults, take_group};
-use riskmerge_params::{NodeConfig, ParamError, ParamFile, ParamSet, RosArgs, from_params};
+use riskmerge_node::params::{
+    MAP_GROUP, SUITE_GROUP, SuiteParams, merged, serve_group, serve_own, served, shipped_defaults,
+    take_group, use_sim_time_doc,
+};
+use riskmerge_params::{
+    NodeConfig, ParamError, ParamFile, ParamSet, ParamValue, RosArgs, from_params,
+};
 use riskmerge_run::RunSpec;
 use riskmerge_sensors::SensorsConfig;
 use riskmerge_sim_bridge::ScenarioConfig;
@@ -37,9 +42,32 @@ pub struct Setup {
     pub map: Option<MapConfig>,
     /// rclcpp's `qos_overrides.*` for sim_bridge's publishers and subscriptions.
     pub qos_overrides: riskmerge_ros::QosOverrides,
+    /// `use_sim_time` as given (`/**` passes it to every node); sim_bridge does not read
+    /// it, it is only reported on its parameter services.
+    pub use_sim_time: bool,
 }
 
+/// What sim_bridge's `use_sim_time` says on its parameter services.
+const USE_SIM_TIME: &str = "Not read by sim_bridge: it is the clock (it publishes /clock) and runs on its \
+                            simulation's time; reported as given (config/suite.param.yaml gives every node true).";
+
 impl Setup {
+    /// The parameters sim_bridge serves on its parameter services: the scenario, the run
+    /// keys, `suite.*`, the map `map` it drives on (given or the scenario's) and
+    /// `use_sim_time`, with the values it runs with.
+    pub fn parameter_table(
+        &self,
+        fqn: &str,
+        map: &MapConfig,
+    ) -> Result<riskmerge_ros::ParameterTable, ParamError> {
+        let mut table = served(fqn, &self.sim)?;
+        serve_own(&mut table, &self.run)?;
+        serve_group(&mut table, &self.suite, SUITE_GROUP)?;
+        serve_group(&mut table, map, MAP_GROUP)?;
+        table.extend_docs([&use_sim_time_doc(self.use_sim_time, USE_SIM_TIME)]);
+        Ok(table)
+    }
+
     /// The run: the scenario's kind and condition, the strategy and the traffic seed.
     pub fn spec(&self) -> RunSpec {
         RunSpec {
@@ -93,8 +121,18 @@ pub fn configure_for(fqn: &str, name: &str, ros_args: &RosArgs) -> Result<Setup,
     )?;
     let qos_overrides = riskmerge_ros::QosOverrides::take_from(&mut set, fqn)?;
     let suite = from_params::<SuiteParams>(&take_group(&mut set, "suite"))?;
-    // use_sim_time: sim_bridge is the clock; it reads no time but its simulation's.
-    set.remove("use_sim_time");
+    // use_sim_time: sim_bridge is the clock; it reads no time but its simulation's (the
+    // value is only reported on the parameter services).
+    let use_sim_time = match set.remove("use_sim_time").map(|p| p.value) {
+        None => false,
+        Some(ParamValue::Bool(b)) => b,
+        Some(other) => {
+            return Err(NodeError::Config(format!(
+                "{fqn}: parameter `use_sim_time`: expected true or false, got {}",
+                other.type_name()
+            )));
+        }
+    };
     let map = MapConfig::take_from(&mut set, fqn)?;
     let run_set = take_keys(&mut set, &top_keys::<BridgeParams>()?);
     let run = from_params::<BridgeParams>(&run_set)?;
@@ -116,6 +154,7 @@ pub fn configure_for(fqn: &str, name: &str, ros_args: &RosArgs) -> Result<Setup,
         sensors,
         map,
         qos_overrides,
+        use_sim_time,
     };
     Ok(setup)
 }
