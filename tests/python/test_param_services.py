@@ -14,7 +14,7 @@ Oracles: the values given on the command line here (`-p` with non-default values
 the shipped config/<node>.param.yaml, the descriptions and ranges in the node's
 schema/*.schema.json. A node that does not serve its parameters fails every test (no reply).
 
-Run (after `cargo build -p riskmerge_risk_assessment -p riskmerge_planner --bins`):
+Run (after `cargo build -p riskmerge --bins`):
     RISKMERGE_BIN_DIR=<target>/debug .venv/bin/python -m pytest tests/python/test_param_services.py
 
 Domains 10-18 (this file's range); every process started is killed at the end.
@@ -268,8 +268,8 @@ def nodes(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("params")
     for exe in ("risk_assessment", "planner"):
         if not (BIN_DIR / exe).is_file():
-            pytest.fail(f"{BIN_DIR / exe} not found: cargo build -p riskmerge_risk_assessment "
-                        "-p riskmerge_planner --bins, or set RISKMERGE_BIN_DIR")
+            pytest.fail(f"{BIN_DIR / exe} not found: cargo build -p riskmerge --bins, "
+                        "or set RISKMERGE_BIN_DIR")
     pfile = tmp / "risk.param.yaml"
     pfile.write_text(f"risk_assessment:\n  ros__parameters:\n    merge:\n      tau: {TAU}\n")
     suite = str(REPO / "config" / "suite.param.yaml")
