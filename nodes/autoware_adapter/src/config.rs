@@ -59,18 +59,21 @@ pub struct AdapterConfig {
 }
 
 impl Default for AdapterConfig {
+    /// The parameters it shares with perception (target lane, the AV's length, the far-lane
+    /// rule) take perception's defaults: one place per default.
     fn default() -> Self {
+        let perception = riskmerge_perception::PerceptionConfig::default();
         AdapterConfig {
-            target_lane: 1,
-            ego_length_m: 5.0,
+            target_lane: perception.target_lane,
+            ego_length_m: perception.ego_length_m,
             map_frame_id: "map".to_owned(),
             base_frame_id: "base_link".to_owned(),
             max_objects: 256,
             max_footprint_points: 64,
             lane_overlap_min_m: 0.1,
             lane_change_heading_rad: 0.0,
-            far_lane_lateral_mps: 0.2,
-            far_lane_closing_mps: 3.0,
+            far_lane_lateral_mps: perception.far_lane_lateral_mps,
+            far_lane_closing_mps: perception.far_lane_closing_mps,
             odometry_max_age_s: 0.2,
             acceleration_max_age_s: 0.2,
             publish_control: false,
