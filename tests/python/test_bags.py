@@ -556,16 +556,28 @@ def trailing_holds(bag: Path) -> int:
 # the last step or two. That is the end of the run, not a loss; a message missing anywhere
 # else is. The cut allowed, in sim time:
 REALTIME_TAIL_S = 0.25
+# In sensors mode the pipeline starts with perception's first Surroundings, which needs every
+# sensor stream it reads (best effort in real time) heard once: on a loaded machine that can
+# be a step or three after sim_bridge's first (one CI-like run here: 20.06 s for a first step
+# of 20.00 s). That is the start of the run, not a loss: the writers' sequence numbers, from
+# 1 with no gap, say the recorder has every sample perception wrote. The start allowed:
+REALTIME_HEAD_S = 0.25
 
 
-def assert_every_step_in_order(bag: Path, topic: str, clock: list[int]) -> None:
+def assert_every_step_in_order(bag: Path, topic: str, clock: list[int],
+                               late_start: bool = False) -> None:
     """Real time: `topic`'s distinct stamps, in log order, are the sim steps from the first
     one on with none missing (the trailing fail-safe holds of the controller aside), cut at
-    most REALTIME_TAIL_S before the last step."""
+    most REALTIME_TAIL_S before the last step; with `late_start`, beginning at most
+    REALTIME_HEAD_S after the first step."""
     stamps = stamps_of(bag, topic)
     if topic == '/control/command':
         stamps = stamps[:len(stamps) - trailing_holds(bag)]
-    assert stamps == clock[:len(stamps)], (topic, len(stamps), len(clock))
+    assert stamps, topic
+    start = clock.index(stamps[0]) if late_start and stamps[0] in clock else 0
+    head_s = (clock[start] - clock[0]) / 1e9
+    assert head_s <= REALTIME_HEAD_S, (topic, head_s)
+    assert stamps == clock[start:start + len(stamps)], (topic, start, len(stamps), len(clock))
     cut_s = (clock[-1] - stamps[-1]) / 1e9
     assert cut_s <= REALTIME_TAIL_S, (topic, cut_s, len(stamps), len(clock))
 
@@ -586,11 +598,14 @@ def assert_nothing_lost(report: dict, summary: dict) -> None:
     if realtime:
         # sim_bridge's own topics: every step, 0..=steps, none cut.
         assert len(clock) == steps + 1 and clock == sorted(set(clock)), (len(clock), steps)
+    # Sensors mode: perception, not sim_bridge, writes /perception/surroundings.
+    sensors = any(t.startswith('/sensors/') and n > 0 for t, n in counts.items())
     for topic in PER_STEP + [PER_STEP_TF]:
         n = counts[topic]
         if realtime:
             if topic != PER_STEP_TF:
-                assert_every_step_in_order(bag, topic, clock)
+                own = topic in ('/clock', '/sim/ground_truth', '/odom')  # sim_bridge's
+                assert_every_step_in_order(bag, topic, clock, late_start=sensors and not own)
             if topic in ('/clock', '/sim/ground_truth', '/odom', PER_STEP_TF):
                 assert n == steps + 1, (topic, n, steps)
         elif resends == 0:
