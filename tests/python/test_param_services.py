@@ -22,27 +22,24 @@ Domains 10-18 (this file's range); every process started is killed at the end.
 
 from __future__ import annotations
 
-import atexit
 import itertools
 import json
 import os
 import signal
 import subprocess
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
 
 import pytest
+import test_dds_interop as dds
 import yaml
-from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.idl import IdlStruct, make_idl_struct
 from cyclonedds.idl import types as t
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
-from cyclonedds.util import duration
 from rosbags.typesys import Stores, get_typestore
 from rosbags.typesys.base import Nodetype
 
@@ -61,29 +58,8 @@ TAU = 2.75
 DECISION_PERIOD = 0.35
 NAMESPACE = "/av7"
 
-CYCLONE_XML = """<?xml version="1.0" encoding="UTF-8"?>
-<CycloneDDS xmlns="https://cdds.io/config">
-  <Domain id="any">
-    <General>
-      <Interfaces><NetworkInterface name="lo"/></Interfaces>
-      <AllowMulticast>false</AllowMulticast>
-    </General>
-    <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>30</MaxAutoParticipantIndex>
-      <Peers><Peer address="127.0.0.1"/></Peers>
-    </Discovery>
-  </Domain>
-</CycloneDDS>
-"""
-_cyclone_cfg = Path(tempfile.gettempdir()) / f"riskmerge_cyclonedds_params_{os.getpid()}.xml"
-_cyclone_cfg.write_text(CYCLONE_XML)
-atexit.register(_cyclone_cfg.unlink, missing_ok=True)
-os.environ["CYCLONEDDS_URI"] = f"file://{_cyclone_cfg}"
-
-XCDR1 = Policy.DataRepresentation(use_cdrv0_representation=True)
-SERVICE_QOS = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)),
-                  Policy.Durability.Volatile, Policy.History.KeepLast(10), XCDR1)
+# Cyclone on loopback (CYCLONEDDS_URI, set when imported), XCDR1: the interop tests' own.
+SERVICE_QOS = dds.RELIABLE  # ROS 2's service QoS: reliable, volatile, keep last 10
 
 # ---------------------------------------------------------------------------------------------
 # Types: messages from the rosbags Jazzy store, services from the upstream .srv files
