@@ -61,6 +61,14 @@ controller:
       # Linearise about the previous solution shifted by one step (true) or about holding the
       # previous steering (false).
       warm_start: true
+      # Input-delay compensation (**[choice]**, not in METHOD §6): a command acts this many
+      # steps after the stamp of the `Surroundings` it was computed from, so the MPC starts from
+      # the state predicted that far ahead with the commands already sent (the model of the
+      # MPC). 0: none, as in-process and in lockstep, where the simulator applies each command
+      # from its own step. The controller node in real time adds one step (the clock's
+      # zero-order hold: a command computed from the Surroundings of t acts from the next step
+      # on); a vehicle's actuator delay goes here.
+      input_delay_steps: 0
     # Defensive speed next to a merge lane (`crate::cut_in`).
     cut_in:
       # Whether the AV limits its speed for a vehicle ahead in the merge lane.

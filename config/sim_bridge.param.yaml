@@ -305,6 +305,10 @@ sim_bridge:
     # Real time: the hold command's deceleration (m/s², positive; firm, so that an AV left
     # without commands stops within its lane). Allowed: [0.1, 10].
     hold_decel_mps2: 4.0
+    # Print a progress line on stdout every this many seconds of sim time (`progress: t=… s,
+    # state …, the posteriors of the planner's last risk message`; the launchers show it in
+    # place); 0: none. The run summary stays stdout's last line. Allowed: [0, inf).
+    progress_s: 1.0
     # The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
     # risk configuration's), the end rule and the speed windows.
     monitor:

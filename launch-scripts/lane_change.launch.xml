@@ -47,7 +47,7 @@
   <arg name="seed" default="1" description="traffic seed"/>
   <arg name="sensor_seed" default="1" description="sensor-noise seed"/>
   <arg name="clock_mode" default="lockstep" description="lockstep | realtime"/>
-  <arg name="perception" default="ground-truth" description="ground-truth | sensors (sensors also starts the perception node)"/>
+  <arg name="perception" default="sensors" description="sensors (the perception node estimates the surroundings from the simulated sensors) | ground-truth (sim_bridge publishes the exact surroundings, for evaluation)"/>
   <arg name="backend" default="builtin" description="traffic simulator of sim_bridge: builtin | sumo"/>
   <arg name="duration" default="" description="simulated run length after the AV appears, s (sim_bridge max_run_s; empty: its file's)"/>
   <arg name="warm_up" default="" description="traffic-only warm-up, s (sim_bridge warm_up_s; empty: its file's)"/>

@@ -420,8 +420,9 @@ class Suite:
         for f in self.files.values():
             f.close()
         if self.ended:
+            # sim_bridge's stdout: progress lines, then the summary (one JSON line, the last).
             out = _lines(self.log_dir / 'sim_bridge.out')
-            if out:
+            if out and out[-1].startswith('{'):
                 print(f'summary: {out[-1]}', flush=True)
             else:
                 _eprint(f'sim_bridge printed no summary (status {self.status}); see '

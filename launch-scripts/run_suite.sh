@@ -9,7 +9,10 @@
 #   --seed N            traffic seed (default 1)
 #   --sensor-seed N     sensor-noise seed (default 1)
 #   --clock lockstep|realtime                            (default lockstep)
-#   --perception ground-truth|sensors                    (default ground-truth)
+#   --perception sensors|ground-truth   (default sensors: the perception node estimates the
+#                       surroundings from the simulated cameras, radars, GPS and odometry;
+#                       ground-truth: sim_bridge publishes the exact surroundings, as the
+#                       in-process experiments use, for evaluation)
 #   --backend builtin|sumo   traffic simulator of sim_bridge (default builtin; sumo needs
 #                       `pip install eclipse-sumo`, e.g. tests/python/setup-venv.sh)
 #   --duration S        simulated run length after the AV appears (sim_bridge max_run_s)
@@ -19,7 +22,8 @@
 #   --bag-dir DIR       directory the bag is written into (default: bags/ of the working directory)
 #   --bag-name NAME     bag name (default: riskmerge_YYYYmmdd_HHMMSS, UTC)
 #   --bag-form F        directory (NAME/NAME_0.mcap + metadata.yaml, default) | file (NAME.mcap)
-#   --no-build          do not run cargo build
+#   --no-build          do not run cargo build (by default it runs, showing its progress;
+#                       the first build of a fresh clone takes several minutes)
 #   --log-dir DIR       node logs (default: a new directory under ${TMPDIR:-/tmp})
 #   --domain N          ROS_DOMAIN_ID (default: the environment's, else 0)
 #   --namespace NS      run the whole suite in namespace NS (/av1): every node gets
@@ -52,7 +56,7 @@ set -uo pipefail
 scenario="$1"; shift
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 condition=near-congested strategy=risk seed=1 sensor_seed=1 clock=lockstep
-perception=ground-truth backend=builtin duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
+perception=sensors backend=builtin duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
 rec_args=()
 namespace=""
 rt_priority=10
@@ -61,7 +65,7 @@ declare -A node_args=()
 faults=()
 if [ "$scenario" = lane-change ]; then strategy=risk; fi
 
-usage() { sed -n '5,45p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '5,49p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "option $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -107,7 +111,8 @@ bin="${RISKMERGE_BIN_DIR:-$target/debug}"
 if [ "$build" = 1 ]; then
   # The root package riskmerge holds every node binary and the CLI (`riskmerge gaps` gives
   # the gap strategies their critical gaps).
-  (cd "$root" && cargo build --quiet --bins -p riskmerge) || { echo "cargo build failed" >&2; exit 2; }
+  echo "build: cargo build --bins -p riskmerge (the first build of a fresh clone takes several minutes)"
+  (cd "$root" && cargo build --bins -p riskmerge) || { echo "cargo build failed" >&2; exit 2; }
 fi
 nodes=(sim_bridge risk_assessment planner controller)
 [ "$perception" = sensors ] && nodes+=(perception)
@@ -240,6 +245,7 @@ start() { # name, args...
   pids+=($!)
   pid_name[$!]=$n
   echo "$! $n" >>"$log_dir/pids"
+  echo "started $n (pid $!, log $log_dir/$n.log)"
 }
 # Restarts node $1 (its last arguments; a recorder gets the next bag name), waiting
 # respawn_delay * 2^(k-1) s (at most 30 s) before the k-th restart. Returns 1 past
@@ -284,6 +290,17 @@ done
 own_args_of sim_bridge
 start sim_bridge "${common[@]}" "${own[@]}"
 sim_pid=${pids[-1]}
+# sim_bridge's progress lines (stdout, every run.progress_s of sim time): on a terminal one
+# line shown in place, otherwise every tenth line; tail ends with sim_bridge.
+if [ -t 1 ]; then
+  tail -n +1 -F --pid="$sim_pid" "$log_dir/sim_bridge.out" 2>/dev/null | while IFS= read -r line; do
+    case "$line" in progress:*) printf '\r\033[K%s' "${line:0:$(( ${COLUMNS:-120} - 1 ))}" ;; esac
+  done &
+else
+  tail -n +1 -F --pid="$sim_pid" "$log_dir/sim_bridge.out" 2>/dev/null \
+    | awk '/^progress:/ { if (n++ % 10 == 0) { print; fflush() } }' &
+fi
+progress_pid=$!
 
 deadline=$((SECONDS + timeout))
 while kill -0 "$sim_pid" 2>/dev/null; do
@@ -313,8 +330,10 @@ while kill -0 "$sim_pid" 2>/dev/null; do
   sleep 0.1
 done
 wait "$sim_pid"; status=$?
+wait "$progress_pid" 2>/dev/null
+[ -t 1 ] && printf '\r\033[K'
 cleanup
-if [ -s "$log_dir/sim_bridge.out" ]; then
+if [ -s "$log_dir/sim_bridge.out" ] && tail -n 1 "$log_dir/sim_bridge.out" | grep -q '^{'; then
   echo "summary: $(tail -n 1 "$log_dir/sim_bridge.out")"
 else
   echo "sim_bridge printed no summary (status $status); see $log_dir/sim_bridge.log" >&2

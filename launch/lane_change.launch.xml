@@ -30,7 +30,7 @@
   <arg name="seed" default="1" description="traffic seed"/>
   <arg name="sensor_seed" default="1" description="sensor-noise seed"/>
   <arg name="clock_mode" default="lockstep" description="lockstep | realtime"/>
-  <arg name="perception" default="ground-truth" description="ground-truth | sensors (sensors also starts the perception node)"/>
+  <arg name="perception" default="sensors" description="sensors (the perception node estimates the surroundings from the simulated sensors) | ground-truth (sim_bridge publishes the exact surroundings, for evaluation)"/>
   <arg name="backend" default="builtin" description="traffic simulator of sim_bridge: builtin | sumo"/>
   <arg name="record" default="true" description="start the recorder (a bag of every topic, in bags/ of the working directory)"/>
   <arg name="namespace" default="" description="run the whole suite in this namespace (/av1): every node's namespace, its /clock remapped to NS/clock (as merge.sh --namespace)"/>

@@ -29,7 +29,7 @@
   <arg name="seed" default="1" description="traffic seed"/>
   <arg name="sensor_seed" default="1" description="sensor-noise seed"/>
   <arg name="clock_mode" default="lockstep" description="lockstep | realtime"/>
-  <arg name="perception" default="ground-truth" description="ground-truth | sensors (sensors also starts the perception node)"/>
+  <arg name="perception" default="sensors" description="sensors (the perception node estimates the surroundings from the simulated sensors) | ground-truth (sim_bridge publishes the exact surroundings, for evaluation)"/>
   <arg name="backend" default="builtin" description="traffic simulator of sim_bridge: builtin | sumo"/>
   <arg name="record" default="true" description="start the recorder (a bag of every topic, in bags/ of the working directory)"/>
   <arg name="gaps_file" default="" description="gap50 / gap85: planner parameter file of critical gaps"/>

@@ -1,11 +1,11 @@
-//! `riskmerge risk ...` end to end: columns, values against shared/vectors, errors with
+//! `riskmerge risk ...` end to end: columns, values against tests/vectors (the reference rows), errors with
 //! column and line, exit code 2.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_riskmerge");
-const VECTORS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/vectors/");
+const VECTORS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/vectors/");
 
 fn run(args: &[&str]) -> Output {
     Command::new(BIN)
@@ -57,7 +57,7 @@ fn rel(a: f64, b: f64) -> f64 {
 
 fn check_against_reference(file: &str, args: &[&str], computed: &[&str]) {
     let path = format!("{VECTORS}{file}");
-    let input = std::fs::read_to_string(&path).expect("shared/vectors beside the repository");
+    let input = std::fs::read_to_string(&path).expect("tests/vectors");
     let mut all = args.to_vec();
     all.extend(["--input", &path]);
     let out = stdout(&run(&all));

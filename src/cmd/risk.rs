@@ -3,7 +3,7 @@
 //! `prior` and `posterior` stream a CSV (constant memory): every input column is written
 //! as it is, followed by the computed columns (`prior`; `risk` for lc-t1/lc-t2;
 //! `prior,lik_risky,lik_safe,posterior` for posterior). Column names are those of
-//! `shared/vectors/*.csv`. When the input already has a column of a computed name (the
+//! `tests/vectors/*.csv`. When the input already has a column of a computed name (the
 //! reference vectors carry their expected values that way), the input column is kept as
 //! it is and the computed one is written as `<name>_computed`, so the two can be compared
 //! side by side; a note goes to stderr. Numbers are written in shortest round-trip form.

@@ -37,6 +37,11 @@ pub struct RunArgs {
     /// Where the Surroundings come from.
     #[arg(long, value_enum, default_value = "ground-truth")]
     perception: PerceptionArg,
+    /// Sensor-noise seed (perception sensors; default: the traffic seed XOR 0x5e450000, as
+    /// the experiments use). `launch-scripts/merge.sh --sensor-seed N` gives sim_bridge the
+    /// same: with equal seeds the lockstep suite's run equals this one.
+    #[arg(long, value_name = "N")]
+    sensor_seed: Option<u64>,
     /// Traffic simulator.
     #[arg(long, value_enum, default_value = "builtin")]
     backend: BackendArg,
@@ -113,6 +118,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         perception: args.perception.kind(),
         warm_up_s,
         max_run_s,
+        sensor_seed: args.sensor_seed,
         ..ExperimentConfig::default()
     };
     let spec = RunSpec {

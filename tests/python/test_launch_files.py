@@ -311,7 +311,8 @@ def test_ctrl_c_ends_the_launch_and_every_node(ros2_launch, tmp_path: Path):
     assert 'interrupted before sim_bridge ended' in out + err
     assert 'summary: ' not in out
     pids = pids_of(log_dir)
-    assert sorted(n for _, n in pids) == ['controller', 'planner', 'recorder',
+    # The default perception: from the simulated sensors, the perception node in the loop.
+    assert sorted(n for _, n in pids) == ['controller', 'perception', 'planner', 'recorder',
                                           'risk_assessment', 'sim_bridge']
     assert not [(pid, n) for pid, n in pids if alive(pid)]
     # The recorder was stopped, not killed: its bag is finished.

@@ -2,7 +2,9 @@
 
 - lockstep: the run's summary (METHOD §9 metrics, steps, planner end state, event count) is
   identical to the in-process runner's (`riskmerge run`, which calls `riskmerge_run::run_one`)
-  for the same seed; no process is left behind;
+  for the same seed, with perception from the simulated sensors (merge.sh's default: the
+  perception node in the loop, the same sensor-noise seed) and from ground truth; no process
+  is left behind;
 - interoperability: a Cyclone DDS participant (PyPI `cyclonedds`, IDL types built from the
   .msg files by test_dds_interop.MsgTypes) reads `rt/risk/merge` and
   `rt/perception/surroundings` of a real-time run; every posterior is recomputed here from
@@ -76,27 +78,36 @@ def log_dir_of(stdout: str) -> Path:
     return Path(lines[-1][len("logs: "):])
 
 
-def in_process(condition: str, strategy: str, seed: int) -> dict[str, Any]:
+def in_process(condition: str, strategy: str, seed: int,
+               perception: str = "ground-truth") -> dict[str, Any]:
     """The in-process run of the merge (`riskmerge run`), 20 s warm-up, 40 s run."""
     args = [str(BIN_DIR / "riskmerge"), "run", "--scenario", "merge",
             "--condition", condition, "--strategy", strategy, "--seed", str(seed),
+            "--perception", perception, "--sensor-seed", "1",  # merge.sh's default
             "--warm-up", "20", "--duration", "40"]
     p = subprocess.run(args, env=env(), capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.parametrize("condition,strategy,seed", [("near-congested", "risk", 3),
-                                                     ("congested", "gap85", 5)])
-def test_lockstep_suite_equals_in_process_runner(condition: str, strategy: str, seed: int):
+@pytest.mark.parametrize("condition,strategy,seed,perception", [
+    # merge.sh's default: perception from the simulated sensors (its own node)...
+    ("near-congested", "risk", 3, "sensors"),
+    ("congested", "gap85", 5, "sensors"),
+    # ... and the exact surroundings of the experiments.
+    ("near-congested", "risk", 3, "ground-truth"),
+])
+def test_lockstep_suite_equals_in_process_runner(condition: str, strategy: str, seed: int,
+                                                 perception: str):
+    args = [] if perception == "sensors" else ["--perception", perception]
     p = subprocess.run([str(MERGE), "--no-build", "--no-record", "--clock", "lockstep",
                         "--warm-up", "20", "--duration", "40", "--seed", str(seed),
-                        "--condition", condition, "--strategy", strategy],
+                        "--condition", condition, "--strategy", strategy, *args],
                        env=env(), capture_output=True, text=True, timeout=600,
                        start_new_session=True)
     assert p.returncode == 0, p.stdout + p.stderr
     dds_run = summary_of(p.stdout)
-    ref = in_process(condition, strategy, seed)
+    ref = in_process(condition, strategy, seed, perception)
     # The planner acted (prepare/maneuver events) and the run got somewhere.
     assert ref["events"] >= 1 and ref["steps"] > 100, ref
     assert ref["run"]["condition"] == condition and ref["run"]["strategy"] == strategy
@@ -110,7 +121,8 @@ def test_lockstep_suite_equals_in_process_runner(condition: str, strategy: str, 
     # Every node process is gone once the script returned.
     logs = log_dir_of(p.stdout)
     pids = [(int(ln.split()[0]), ln.split()[1]) for ln in (logs / "pids").read_text().splitlines()]
-    assert sorted(n for _, n in pids) == sorted(NODES)
+    assert sorted(n for _, n in pids) == sorted(
+        NODES + (["perception"] if perception == "sensors" else []))
     assert not [n for pid, n in pids if alive(pid)]
 
 
@@ -436,5 +448,6 @@ def test_interrupted_launch_leaves_no_process_behind(sig: int, tmp_path: Path):
             p.communicate(timeout=10)
     assert p.returncode == 130, err
     pids = [(int(ln.split()[0]), ln.split()[1]) for ln in (tmp_path / "pids").read_text().splitlines()]
-    assert len(pids) == 4
+    # lane_change.sh's default perception: the perception node on the simulated sensors.
+    assert sorted(n for _, n in pids) == sorted(NODES + ["perception"])
     assert not [n for pid, n in pids if alive(pid)]

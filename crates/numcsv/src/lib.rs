@@ -1,7 +1,7 @@
 //! Numeric CSV rows by column name: the reader of `riskmerge risk prior|posterior`.
 //!
 //! The problem: the CLI evaluates the risk models on every row of a CSV file (such as
-//! `shared/vectors/*.csv`) whose header names the model inputs, in any order and among
+//! `tests/vectors/*.csv`) whose header names the model inputs, in any order and among
 //! other columns. A missing column, a row of the wrong width, an unparsable or non-finite
 //! cell must be an error that names the file, the 1-based line and the column, and no
 //! input — however malformed — may panic or make the reader use more than one row's worth

@@ -20,7 +20,7 @@ fn rows(text: &str, wanted: &[&str]) -> Result<Vec<(u64, Vec<f64>)>, CsvError> {
 
 #[test]
 fn wanted_columns_in_wanted_order_with_lines() {
-    // Two rows of shared/vectors/merge_lead.csv (columns reordered by the reader).
+    // Two rows of tests/vectors/merge_lead.csv (columns reordered by the reader).
     let text = "vehicle_id,speed_merge,acce_merge,speed_lead,acce_lead,gap_lead,remaining_distance\n\
                 210,9.73314,0.6442,4.56989,-0.0137,8.30289,59.5563\n\
                 210,9.23505,0.15374,4.38499,0.21097,2.83914,49.17521\n";

@@ -205,7 +205,7 @@ pub fn run_perturbed(
         p.apply_scenario(&mut scfg);
     }
     let mut sim = open_backend(scfg.backend, &scfg, &scfg.kind.map(), spec.seed, &scfg.sumo)?;
-    let noise_seed = spec.seed ^ SENSOR_NOISE_SEED;
+    let noise_seed = cfg.sensor_seed.unwrap_or(spec.seed ^ SENSOR_NOISE_SEED);
     let mut source: Box<dyn PerceptionSource> = match (cfg.perception, perturbation) {
         (PerceptionKind::GroundTruth, _) => Box::new(GroundTruth),
         (PerceptionKind::Sensors, None) => Box::new(Sensors::new(sim.as_ref(), noise_seed)?),

@@ -143,6 +143,11 @@ pub struct ExperimentConfig {
     pub calibration_s: f64,
     /// Critical gaps: traffic seed of the calibration pass.
     pub calibration_seed: u64,
+    /// Sensor-noise seed of every run (perception `sensors`); `None`: each run's traffic seed
+    /// XOR [`crate::run::SENSOR_NOISE_SEED`], so that seeds differ across runs. The node
+    /// suite's sim_bridge takes its own (`sensor_seed`); `riskmerge run --sensor-seed` gives
+    /// the same one to compare.
+    pub sensor_seed: Option<u64>,
 }
 
 impl Default for ExperimentConfig {
@@ -161,6 +166,7 @@ impl Default for ExperimentConfig {
                 .neighbour_length_m,
             calibration_s: 900.0,
             calibration_seed: 20_210_000,
+            sensor_seed: None,
         }
     }
 }

@@ -40,9 +40,37 @@ pub fn to_nanos(t: &Time) -> i64 {
     i64::from(t.sec) * NANOS + i64::from(t.nanosec)
 }
 
+/// Integer nanoseconds (a node's clock) → seconds, exactly as [`to_sec`] converts the `Time`
+/// of those nanoseconds (`ns·10⁻⁹` rounds differently, e.g. for 120.02 s, and a stage given
+/// it would drift from the in-process run by the last bits). Beyond the `int32` seconds
+/// range, clamped as [`from_sec`] clamps.
+pub fn nanos_to_sec(ns: i64) -> f64 {
+    let lo = i64::from(i32::MIN) * NANOS;
+    let hi = i64::from(i32::MAX) * NANOS;
+    let ns = ns.clamp(lo, hi);
+    to_sec(&Time {
+        sec: ns.div_euclid(NANOS) as i32,
+        nanosec: ns.rem_euclid(NANOS) as u32,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn nanos_to_sec_is_to_sec_of_the_same_time() {
+        // 120.02 s: sec + nanosec·1e-9 is the f64 nearest 120.02; ns·1e-9 is the next one up
+        // (as for 2474 of the 6000 steps from 120 s).
+        let ns = 120_020_000_000_i64;
+        assert_eq!(nanos_to_sec(ns), 120.02);
+        assert_ne!(ns as f64 * 1e-9, 120.02);
+        assert_eq!(nanos_to_sec(-500_000_000), -0.5);
+        for k in 0..5000_i64 {
+            let ns = 120_000_000_000 + 20_000_000 * k;
+            assert_eq!(nanos_to_sec(ns), to_sec(&from_sec(ns as f64 / 1e9)), "{ns}");
+        }
+    }
 
     fn t(sec: i32, nanosec: u32) -> Time {
         Time { sec, nanosec }

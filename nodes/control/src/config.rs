@@ -130,6 +130,14 @@ pub struct MpcConfig {
     /// Linearise about the previous solution shifted by one step (true) or about holding the
     /// previous steering (false).
     pub warm_start: bool,
+    /// Input-delay compensation (**[choice]**, not in METHOD §6): a command acts this many
+    /// steps after the stamp of the `Surroundings` it was computed from, so the MPC starts
+    /// from the state predicted that far ahead with the commands already sent (the model of
+    /// the MPC). 0: none, as in-process and in lockstep, where the simulator applies each
+    /// command from its own step. The controller node in real time adds one step (the clock's
+    /// zero-order hold: a command computed from the Surroundings of t acts from the next step
+    /// on); a vehicle's actuator delay goes here.
+    pub input_delay_steps: u32,
 }
 
 impl Default for MpcConfig {
@@ -146,6 +154,7 @@ impl Default for MpcConfig {
             solver_tolerance: 1e-6,
             solver_max_iterations: 50,
             warm_start: true,
+            input_delay_steps: 0,
         }
     }
 }
@@ -348,7 +357,14 @@ impl MpcConfig {
         let t = self.solver_tolerance;
         check("mpc.solver_tolerance", t, t > 0.0 && t < 1.0, "in (0, 1)")?;
         let mi = f64::from(self.solver_max_iterations);
-        check("mpc.solver_max_iterations", mi, mi >= 1.0, ">= 1")
+        check("mpc.solver_max_iterations", mi, mi >= 1.0, ">= 1")?;
+        let d = f64::from(self.input_delay_steps);
+        check(
+            "mpc.input_delay_steps",
+            d,
+            d <= self.horizon_steps as f64,
+            "<= mpc.horizon_steps",
+        )
     }
 }
 

@@ -46,6 +46,8 @@
 //! [`PlannerFault::LaneOffMap`]); an acceleration override is clamped into
 //! `planner_limits.*` (METHOD §8's −4.6 ≤ a_AV ≤ 4 m/s², [`PlannerFault::OverrideClamped`]).
 
+use std::collections::VecDeque;
+
 use riskmerge_msgs::ackermann_msgs::msg::{AckermannDrive, AckermannDriveStamped};
 use riskmerge_msgs::builtin_interfaces::msg::Time;
 use riskmerge_msgs::checks::{Implausible, check_surroundings};
@@ -149,6 +151,10 @@ pub struct ControllerStage {
     lanes: (i32, i32),
     dt: f64,
     last_input_ns: Option<i64>,
+    /// Input-delay compensation: steps, and the last commands sent (steering, acceleration),
+    /// oldest first, at most that many.
+    delay_steps: usize,
+    sent: VecDeque<(f64, f64)>,
 }
 
 fn leader(p: &PerceivedVehicle) -> Option<Leader> {
@@ -187,7 +193,20 @@ impl ControllerStage {
             lanes: (i32::from(map.lowest_lane), i32::from(map.highest_lane)),
             dt: cfg.mpc.dt,
             last_input_ns: None,
+            delay_steps: cfg.mpc.input_delay_steps as usize,
+            sent: VecDeque::new(),
         })
+    }
+
+    /// Adds `steps` to the input delay the MPC compensates (`mpc.input_delay_steps`): the
+    /// controller node in real time adds the one step of the clock's zero-order hold.
+    pub fn add_input_delay_steps(&mut self, steps: usize) {
+        self.delay_steps = (self.delay_steps + steps).min(self.mpc.config().horizon_steps);
+    }
+
+    /// The input delay the MPC compensates (steps).
+    pub fn input_delay_steps(&self) -> usize {
+        self.delay_steps
     }
 
     /// The planner state the stage uses when the planner is silent: keep the lane of `s`,
@@ -230,6 +249,19 @@ impl ControllerStage {
     /// the caller's clock `now` (judges the planner state's age only; the command is
     /// stamped with `s`).
     pub fn step(&mut self, s: &Surroundings, p: Option<&PlannerState>, now: &Time) -> ControlStep {
+        let out = self.cycle(s, p, now);
+        if self.delay_steps > 0 {
+            let d = &out.command.drive;
+            self.sent
+                .push_back((f64::from(d.steering_angle), f64::from(d.acceleration)));
+            while self.sent.len() > self.delay_steps {
+                self.sent.pop_front();
+            }
+        }
+        out
+    }
+
+    fn cycle(&mut self, s: &Surroundings, p: Option<&PlannerState>, now: &Time) -> ControlStep {
         self.last_input_ns = Some(nanos(&s.header.stamp));
         let planner_silent = !self.planner_fresh(p, now);
         let (lo, hi) = self.lanes;
@@ -374,17 +406,22 @@ impl ControllerStage {
         } else {
             (s.cross_track_error_m, 0.0)
         };
-        let steer = self
-            .mpc
-            .step(&MpcInput {
-                x: 0.0,
-                y,
-                psi: s.heading_error_rad,
-                v: s.ego_speed_mps.max(0.0),
-                accel,
-                y_ref,
-            })
-            .steering;
+        let mut input = MpcInput {
+            x: 0.0,
+            y,
+            psi: s.heading_error_rad,
+            v: s.ego_speed_mps.max(0.0),
+            accel,
+            y_ref,
+        };
+        if self.delay_steps > 0 {
+            // Where the AV will be when this command acts: the commands sent before it act
+            // until then (none sent yet: straight wheels, no acceleration).
+            let missing = self.delay_steps.saturating_sub(self.sent.len());
+            let sent = std::iter::repeat_n((0.0, 0.0), missing).chain(self.sent.iter().copied());
+            input = self.mpc.predict_ahead(&input, sent);
+        }
+        let steer = self.mpc.step(&input).steering;
         AckermannDriveStamped {
             header: Header {
                 stamp: s.header.stamp.clone(),

@@ -1,6 +1,6 @@
 //! The per-row models of the CSV tools (`riskmerge risk prior|posterior`): which columns
 //! a row must have, which it gets, and the evaluation. Column names are those of
-//! `shared/vectors/*.csv`.
+//! `tests/vectors/*.csv`.
 
 use crate::{MergeLagInputs, MergeLeadInputs, RiskError, RiskModel};
 

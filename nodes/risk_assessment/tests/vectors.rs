@@ -1,4 +1,4 @@
-//! Every row of the reference vectors (shared/vectors, beside the repository): prior,
+//! Every row of the reference vectors (tests/vectors, copied from shared/vectors): prior,
 //! both likelihoods, posterior and the lane-change risks within 1e-9 relative error.
 
 use std::collections::HashMap;
@@ -7,7 +7,7 @@ use riskmerge_risk_assessment::{
     LaneChangeT1, LaneChangeT2, MergeLagInputs, MergeLeadInputs, RiskConfig, RiskModel,
 };
 
-const VECTORS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/vectors/");
+const VECTORS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/vectors/");
 
 struct Rows {
     rows: Vec<HashMap<String, f64>>,

@@ -40,6 +40,10 @@ pub struct BridgeParams {
     /// Real time: the hold command's deceleration (m/s², positive; firm, so that an AV left
     /// without commands stops within its lane).
     pub hold_decel_mps2: f64,
+    /// Print a progress line on stdout every this many seconds of sim time (`progress:
+    /// t=… s, state …, the posteriors of the planner's last risk message`; the launchers show
+    /// it in place); 0: none. The run summary stays stdout's last line.
+    pub progress_s: f64,
     /// The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
     /// risk configuration's), the end rule and the speed windows.
     pub monitor: MonitorConfig,
@@ -59,6 +63,7 @@ impl Default for BridgeParams {
             node_silence_s: 3.0,
             command_timeout_s: 1.0,
             hold_decel_mps2: 4.0,
+            progress_s: 1.0,
             monitor: MonitorConfig::default(),
         }
     }
@@ -79,6 +84,7 @@ impl NodeConfig for BridgeParams {
             self.hold_decel_mps2,
             Range::closed(0.1, 10.0),
         );
+        c.range("progress_s", self.progress_s, Range::non_negative());
         c.group("monitor", |c| self.monitor.validate(c));
     }
 }

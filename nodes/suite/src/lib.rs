@@ -6,10 +6,12 @@
 //!
 //! Modules: [`bridge_params`] (sim_bridge's run keys), [`command_watch`] (its real-time
 //! command watchdog), [`embedded`] (sim_bridge's loading of the simulated sensors' entries),
-//! [`faults`] (the `fault_injector` relay's fault schedule).
+//! [`faults`] (the `fault_injector` relay's fault schedule), [`progress`] (sim_bridge's
+//! progress line).
 #![warn(missing_docs)]
 
 pub mod bridge_params;
 pub mod command_watch;
 pub mod embedded;
 pub mod faults;
+pub mod progress;

@@ -16,7 +16,7 @@ use super::{Job, usage};
 const CHUNK: usize = 2048;
 
 /// Shortest round-trip text of a double, as Python's `repr` writes it (the style of
-/// shared/vectors): plain from 1e-4 to below 1e16 (`2.0`, `0.5`), else `d.ddde±XX`;
+/// tests/vectors): plain from 1e-4 to below 1e16 (`2.0`, `0.5`), else `d.ddde±XX`;
 /// `inf`, `-inf`, `nan` for non-finite values. Reads back exactly.
 pub(crate) fn push_f64(s: &mut String, x: f64) {
     if !x.is_finite() {

@@ -166,8 +166,14 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     let mut served = loaded.parameter_table(&fqn)?;
     serve_group(&mut served, &map, MAP_GROUP)?;
     ns.node.serve_parameters(served)?;
-    let stage =
+    let mut stage =
         ControllerStage::new(&loaded.config, &map).map_err(|e| NodeError::stage_config(NAME, e))?;
+    if loaded.suite.clock_mode == ClockMode::Realtime {
+        // The clock's zero-order hold: a command computed from the Surroundings of t acts
+        // from the next period of the clock on (in lockstep, sim_bridge waits for it).
+        let period = 1.0 / loaded.suite.rate_hz;
+        stage.add_input_delay_steps((period / loaded.config.mpc.dt).round().max(1.0) as usize);
+    }
     let timeout_ns = (loaded.config.fail_safe.planner_timeout_s * 1e9) as i64;
     let node = &mut ns.node;
     let surroundings =
@@ -186,9 +192,10 @@ fn run(mut ns: NodeSetup) -> Result<(), NodeError> {
     };
     let mut rt = Runtime::new(node, loaded.use_sim_time)?;
     log::info!(
-        "{} ready ({:?})",
+        "{} ready ({:?}; the MPC compensates an input delay of {} step(s))",
         node.fully_qualified_name(),
-        loaded.suite.clock_mode
+        loaded.suite.clock_mode,
+        me.stage.input_delay_steps()
     );
     let inputs = Inputs {
         primary: &surroundings,

@@ -161,6 +161,33 @@ impl LateralMpc {
         (&self.pred_y, &self.pred_psi)
     }
 
+    /// `input` moved ahead by one step of the MPC's model (METHOD §6, `dt`) per command
+    /// `(steering, acceleration)` of `sent`, oldest first: where the AV will be when the
+    /// next command acts (input-delay compensation). Non-finite commands count as straight
+    /// wheels and no acceleration; the speed stays ≥ 0.
+    pub fn predict_ahead(
+        &self,
+        input: &MpcInput,
+        sent: impl IntoIterator<Item = (f64, f64)>,
+    ) -> MpcInput {
+        let dt = self.cfg.dt;
+        let mut out = *input;
+        for (steer, accel) in sent {
+            let steer = if steer.is_finite() {
+                steer.clamp(-self.cfg.max_steering, self.cfg.max_steering)
+            } else {
+                0.0
+            };
+            let accel = if accel.is_finite() { accel } else { 0.0 };
+            let next = self.geom.step(out.x, out.y, out.psi, out.v, steer, dt);
+            out.x = next.x_next;
+            out.y = next.y_next;
+            out.psi = next.psi_next;
+            out.v = (out.v + accel * dt).max(0.0);
+        }
+        out
+    }
+
     /// One control step.
     pub fn step(&mut self, input: &MpcInput) -> MpcOutput {
         self.step_observed(input, &mut |_, _, _| {})

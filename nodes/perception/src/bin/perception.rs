@@ -105,7 +105,10 @@ impl Node for PerceptionNode {
         }
         drain(&s.gps, &mut inputs.gps, rt);
         drain(&s.odometry, &mut inputs.odometry, rt);
-        let out = self.stage.step(&inputs, ns as f64 * 1e-9);
+        // The in-process runner's conversion of the same stamp (riskmerge_msgs::time).
+        let out = self
+            .stage
+            .step(&inputs, riskmerge_msgs::time::nanos_to_sec(ns));
         rt.check(sensors_check(&out.stale_sensors));
         if !out.stale_sensors.is_empty() {
             let list = out.stale_sensors.join(", ");

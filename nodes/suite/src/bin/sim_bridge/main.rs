@@ -39,12 +39,13 @@ use outputs::Outputs;
 use params::{Setup, check_map, configure_for};
 use step::{Answer, Answers, await_step};
 
+use std::io::Write as _;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 use riskmerge_msgs::ackermann_msgs::msg::AckermannDriveStamped;
 use riskmerge_msgs::diagnostic_msgs::msg::DiagnosticArray;
-use riskmerge_msgs::riskmerge_msgs::msg::{ManeuverEvent, PlannerState};
+use riskmerge_msgs::riskmerge_msgs::msg::{LaneChangeRisk, ManeuverEvent, MergeRisk, PlannerState};
 use riskmerge_msgs::time::{from_sec, to_nanos};
 use riskmerge_node::NodeError;
 use riskmerge_node::help::{self, NodeHelp};
@@ -58,8 +59,9 @@ use riskmerge_ros::{
 };
 use riskmerge_run::monitor::{RunMonitor, summary_json};
 use riskmerge_run::source::GroundTruth;
-use riskmerge_sim_bridge::{EgoCommand, StepOutcome, open_backend};
+use riskmerge_sim_bridge::{EgoCommand, ScenarioKind, StepOutcome, open_backend};
 use riskmerge_suite::command_watch::{CommandWatch, Received};
+use riskmerge_suite::progress::{self, Progress, RiskView};
 
 /// Inputs from the other nodes.
 struct Inputs {
@@ -148,6 +150,21 @@ fn run(
         state: node.subscription(topics::PLANNER_STATE, topics::pipeline())?,
         events: node.subscription(topics::PLANNER_EVENTS, topics::events())?,
     };
+    // For the progress line only: the last posteriors of the scenario's risk message.
+    let merge_risk = match spec.kind {
+        ScenarioKind::Merge => {
+            Some(node.subscription::<MergeRisk>(topics::MERGE_RISK, topics::pipeline())?)
+        }
+        ScenarioKind::LaneChange => None,
+    };
+    let lane_change_risk = match spec.kind {
+        ScenarioKind::LaneChange => {
+            Some(node.subscription::<LaneChangeRisk>(topics::LANE_CHANGE_RISK, topics::pipeline())?)
+        }
+        ScenarioKind::Merge => None,
+    };
+    let mut progress = Progress::new(run.progress_s);
+    let mut risk_view = RiskView::None;
     let diag_in = node.subscription::<DiagnosticArray>(
         riskmerge_ros::diagnostics::DIAGNOSTICS_TOPIC,
         riskmerge_ros::qos::diagnostics(),
@@ -283,6 +300,20 @@ fn run(
             }
         }
         monitor.sample(sim.as_ref(), step);
+        if progress.due(now) {
+            if let Some((m, _)) = merge_risk.as_ref().and_then(|r| r.take_latest()) {
+                risk_view = RiskView::from(&m);
+            }
+            if let Some((m, _)) = lane_change_risk.as_ref().and_then(|r| r.take_latest()) {
+                risk_view = RiskView::from(&m);
+            }
+            // A closed stdout (a reader gone) must not end the run: the line is only shown.
+            let _ = writeln!(
+                std::io::stdout().lock(),
+                "{}",
+                progress::line(now, last_state, risk_view)
+            );
+        }
         // Every waiting array (bounded, so a flood cannot stall the step).
         for _ in 0..1000 {
             match diag_in.take() {
@@ -417,6 +448,11 @@ fn help() -> Result<NodeHelp, String> {
         topics::PLANNER_EVENTS,
         topics::events(),
     ));
+    t.push(TopicDoc::of::<MergeRisk>(In, topics::MERGE_RISK, q()).only("merge: progress line"));
+    t.push(
+        TopicDoc::of::<LaneChangeRisk>(In, topics::LANE_CHANGE_RISK, q())
+            .only("lane change: progress line"),
+    );
     t.push(TopicDoc::of::<DiagnosticArray>(
         In,
         riskmerge_ros::diagnostics::DIAGNOSTICS_TOPIC,
@@ -444,7 +480,9 @@ fn help() -> Result<NodeHelp, String> {
         notes: vec![
             "Shipped files: config/suite.param.yaml, config/sim_bridge.param.yaml, the road \
              config/map/merge.param.yaml (or lane_change.param.yaml); sensors from \
-             config/sensors.param.yaml's defaults. Stdout: the run summary (one JSON line). \
+             config/sensors.param.yaml's defaults. Stdout: a progress line every progress_s of sim time \
+             (`progress: t=… s  state  posteriors`), then the run summary (one JSON line, the \
+             last). \
              The in-process run is `riskmerge run`.",
             "Frames (REP 105): /tf carries map -> odom (sensors' odometry.odom_origin, identity \
              by default) and odom -> base_link (the AV's pose) every step; /tf_static \

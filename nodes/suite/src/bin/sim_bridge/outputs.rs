@@ -151,7 +151,12 @@ impl Outputs {
             );
         }
         if let Some(s) = &mut self.sensors {
-            let frame = s.suite.step(&vehicles, sim.road(), sim.time());
+            // The sensors at the time of the stamp, as the in-process runner gives them
+            // (riskmerge_run's Sensors source): `to_sec` of the rounded stamp, not the
+            // simulator's accumulated time, which can differ in the last bits.
+            let frame = s
+                .suite
+                .step(&vehicles, sim.road(), riskmerge_msgs::time::to_sec(&stamp));
             m.cameras = frame
                 .camera_left
                 .map(|c| (true, c))
