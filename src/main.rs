@@ -25,14 +25,34 @@ enum Cmd {
     /// Refit the risk models and gap distributions from data (logit, glmm, gaps).
     Fit(cmd::fit::FitArgs),
     /// Run the merge or lane-change experiment; write summary.json, report.md and plots.
+    ///
+    /// Needs: a writable --out directory (created); for the figures a TrueType font file
+    /// (--font); for gap50 / gap85 nothing more (the critical-gap calibration runs in this
+    /// process first); with --backend sumo a `sumo` executable (SUMO_HOME, the venv's
+    /// eclipse-sumo, or PATH). --risk-config / --planner-config / --controller-config are ROS 2
+    /// parameter files of those nodes (`config/*.param.yaml` form). Minutes per condition:
+    /// build with --release.
     Experiment(cmd::experiment::ExperimentArgs),
     /// One run in this process; prints the one-line summary sim_bridge prints.
+    ///
+    /// Needs: nothing but this binary (the shipped node configurations are built in); with
+    /// --backend sumo a `sumo` executable (SUMO_HOME, the venv's eclipse-sumo, or PATH);
+    /// --risk-config / --planner-config / --controller-config are ROS 2 parameter files of
+    /// those nodes. Output: one JSON line (outcome, METHOD §9 metrics, steps, planner state).
     Run(cmd::run::RunArgs),
     /// Critical gaps of a condition as a planner parameter file (for gap50 / gap85).
+    ///
+    /// Needs: a writable --params-out path (a ROS 2 parameter file for the planner is written
+    /// there); with --backend sumo a `sumo` executable. Runs the calibration pass (human
+    /// merges in the simulator) in this process.
     Gaps(cmd::gaps::GapsArgs),
     /// MCAP bags: info, play, rerisk, export (CSV), recover.
     Bag(cmd::bag::BagArgs),
     /// Soak: the merge experiment over many seeds with randomised conditions.
+    ///
+    /// Needs: a writable --out directory (runs.csv and soak.json are written there); nothing
+    /// else (in-process, perception from the simulated sensors). --fail-on-collision makes an
+    /// AV collision or an off-road run of the risk strategy exit 1.
     Soak(cmd::soak::SoakArgs),
     /// Generated parameter files, JSON schemas and README tables: gen | check.
     Params(cmd::params::ParamsArgs),

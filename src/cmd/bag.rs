@@ -46,6 +46,9 @@ pub struct BagArgs {
 #[derive(Debug, Subcommand)]
 enum BagCmd {
     /// Topics, types, counts, duration and start/end of a bag (file or directory).
+    ///
+    /// Needs: a bag, an .mcap file or a rosbag2 directory (metadata.yaml + .mcap files); a
+    /// truncated one is read up to its damage (`bag recover` rewrites it).
     Info {
         /// The bag: a .mcap file or a bag directory.
         bag: PathBuf,
@@ -54,9 +57,17 @@ enum BagCmd {
         json: bool,
     },
     /// Republish a bag over DDS with its recorded timing and QoS.
+    ///
+    /// Needs: a bag (.mcap file or bag directory) and the DDS domain of its readers
+    /// (ROS_DOMAIN_ID, ROS_AUTOMATIC_DISCOVERY_RANGE as for the nodes); --clock republishes
+    /// /clock from the log times for nodes with use_sim_time.
     Play(play::PlayArgs),
     /// Re-run the risk stage on the perception topic; print where it differs from the
     /// recorded MergeRisk.
+    ///
+    /// Needs: a bag holding riskmerge_msgs/msg/Surroundings and MergeRisk (a suite
+    /// recording; the topics default to the bag's), with this build's type hashes; --config
+    /// a risk_assessment parameter file applied over the shipped defaults.
     Rerisk(rerisk::ReriskArgs),
     /// Export one topic as CSV (decoded with the riskmerge_msgs types).
     ///
@@ -77,6 +88,10 @@ enum BagCmd {
     },
     /// Rewrite a truncated or damaged bag (kill -9, full disk) into a finished one with
     /// summary and indexes, skipping damaged chunks. Never overwrites without --in-place.
+    ///
+    /// Needs: an .mcap file or a bag directory, starting with the MCAP magic; writes a new
+    /// file (NAME.recovered.mcap) or directory (DIR.recovered) beside it, or --output, unless
+    /// --in-place.
     Recover {
         /// The bag.
         bag: PathBuf,

@@ -44,10 +44,22 @@ pub struct FitArgs {
 #[derive(Subcommand)]
 enum FitCmd {
     /// Logistic regression by IRLS (R's glm, family = binomial).
+    ///
+    /// Needs: a CSV file with a header row holding the --response column (0/1) and every
+    /// --terms column (numbers; an intercept is always included); with --write-config, the
+    /// --model whose inputs the terms are.
     Logit(LogitArgs),
     /// Logistic regression with a random intercept per group (lme4's glmer, Laplace).
+    ///
+    /// Needs: a CSV file with a header row holding the --response column (0/1), every
+    /// --terms column (numbers) and the --group column (any text; one random intercept per
+    /// value); with --write-config, the --model whose inputs the terms are.
     Glmm(GlmmArgs),
     /// Gap distributions of the four gap types, lowest AIC, compared with Table 3.3.
+    ///
+    /// Needs: either --input, a CSV with the columns side (lead or lag), gap (m) and
+    /// risk_status (0/1), or --simulate (records the gaps in the traffic simulator, --hours
+    /// per condition; nothing else needed).
     Gaps(GapsArgs),
 }
 

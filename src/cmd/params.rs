@@ -31,8 +31,14 @@ pub struct ParamsArgs {
 enum ParamsCmd {
     /// Write every generated config/*.param.yaml, <crate>/schema/*.schema.json and README
     /// parameter table (only files whose text changes are written).
+    ///
+    /// Needs: the repository's working tree at --root (default: the one this binary was
+    /// built from); the config types are compiled in.
     Gen,
     /// Fail (exit 2) when a committed generated file differs from what `gen` writes.
+    ///
+    /// Needs: the repository's working tree at --root (default: the one this binary was
+    /// built from).
     Check,
 }
 

@@ -49,6 +49,9 @@ enum RiskCmd {
     ]))]
     Posterior(PosteriorArgs),
     /// Time to collision of a follower and its leader (prints seconds, or inf).
+    ///
+    /// Needs: --gap (m, bumper to bumper), --closing-speed (follower's minus leader's, m/s)
+    /// and --closing-accel (m/s²), finite numbers (METHOD §1).
     Ttc(TtcArgs),
 }
 
