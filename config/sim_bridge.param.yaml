@@ -286,6 +286,10 @@ sim_bridge:
     # A recorder runs: sim_bridge starts only once it reads every pipeline topic, so the bag
     # holds every message of the run.
     record: false
+    # A live_view node runs (launchers' `--live`): sim_bridge starts only once it reads every
+    # topic waited for, too (its readers would otherwise stand in for a node's or the recorder's
+    # in the counts).
+    live: false
     # Lockstep: give up when a step is not answered within this (s, wall clock). Allowed: (0,
     # inf).
     step_timeout_s: 10.0

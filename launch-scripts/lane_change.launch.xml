@@ -26,7 +26,8 @@
 
   Options of lane_change.sh and their launch arguments: condition, strategy, seed, sensor-seed
   (sensor_seed), clock (clock_mode), perception, backend, duration, warm-up (warm_up), timeout,
-  no-record (record:=false), bag-dir, bag-name, bag-form (bag_dir, bag_name, bag_form), log-dir
+  no-record (record:=false), live, live-port (live:=true, live_port: the live_view node,
+  the topics over the Foxglove WebSocket protocol; prints live: ws://127.0.0.1:PORT), bag-dir, bag-name, bag-form (bag_dir, bag_name, bag_form), log-dir
   (log_dir: node logs NODE.out / NODE.log and the pids file, as lane_change.sh writes them), domain,
   namespace,
   rt-priority (rt_priority), respawn, respawn-delay, respawn-limit (respawn, respawn_delay,
@@ -53,6 +54,8 @@
   <arg name="warm_up" default="" description="traffic-only warm-up, s (sim_bridge warm_up_s; empty: its file's)"/>
   <arg name="timeout" default="600" description="wall-clock limit of the whole run, s (0: none)"/>
   <arg name="record" default="true" description="start the recorder (a bag of every topic)"/>
+  <arg name="live" default="false" description="also start the live_view node: the topics over the Foxglove WebSocket protocol (Foxglove app, Lichtblick); prints live: ws://HOST:PORT"/>
+  <arg name="live_port" default="8765" description="port of the live view (0: any free port)"/>
   <arg name="bag_dir" default="" description="directory the bag is written into (default: bags/ of the working directory)"/>
   <arg name="bag_name" default="" description="bag name (default: riskmerge_YYYYmmdd_HHMMSS, UTC)"/>
   <arg name="bag_form" default="" description="directory (NAME/NAME_0.mcap + metadata.yaml, default) | file (NAME.mcap)"/>
@@ -72,6 +75,7 @@
   <arg name="planner_args" default="" description="extra ros-args for planner"/>
   <arg name="controller_args" default="" description="extra ros-args for controller"/>
   <arg name="recorder_args" default="" description="extra ros-args for recorder"/>
+  <arg name="live_view_args" default="" description="extra ros-args for live_view"/>
 
   <include file="$(dirname)/riskmerge_suite.launch.py">
     <arg name="scenario" value="$(var scenario)"/>
@@ -88,6 +92,8 @@
     <arg name="warm_up" value="$(var warm_up)"/>
     <arg name="timeout" value="$(var timeout)"/>
     <arg name="record" value="$(var record)"/>
+    <arg name="live" value="$(var live)"/>
+    <arg name="live_port" value="$(var live_port)"/>
     <arg name="bag_dir" value="$(var bag_dir)"/>
     <arg name="bag_name" value="$(var bag_name)"/>
     <arg name="bag_form" value="$(var bag_form)"/>
@@ -107,5 +113,6 @@
     <arg name="planner_args" value="$(var planner_args)"/>
     <arg name="controller_args" value="$(var controller_args)"/>
     <arg name="recorder_args" value="$(var recorder_args)"/>
+    <arg name="live_view_args" value="$(var live_view_args)"/>
   </include>
 </launch>

@@ -39,13 +39,15 @@ from launch.event_handlers import OnProcessExit, OnProcessIO, OnProcessStart, On
 # Every launch argument the XML files pass (no defaults here: the XML files hold them).
 ARGUMENTS = [
     'scenario', 'root', 'bin_dir', 'condition', 'strategy', 'seed', 'sensor_seed', 'clock_mode',
-    'perception', 'backend', 'duration', 'warm_up', 'timeout', 'record', 'bag_dir', 'bag_name',
+    'perception', 'backend', 'duration', 'warm_up', 'timeout', 'record', 'live', 'live_port',
+    'bag_dir', 'bag_name',
     'bag_form', 'log_dir', 'domain', 'namespace', 'rt_priority', 'respawn', 'respawn_delay', 'respawn_limit',
     'gaps_file', 'fault', 'output',
     'sim_bridge_args', 'perception_args', 'risk_assessment_args', 'planner_args',
-    'controller_args', 'recorder_args',
+    'controller_args', 'recorder_args', 'live_view_args',
 ]
-NODES = ['sim_bridge', 'perception', 'risk_assessment', 'planner', 'controller', 'recorder']
+NODES = ['sim_bridge', 'perception', 'risk_assessment', 'planner', 'controller', 'recorder',
+         'live_view']
 
 
 class RunFailed(RuntimeError):
@@ -143,6 +145,12 @@ class Suite:
             Path(os.environ.get('CARGO_TARGET_DIR') or self.root / 'target') / 'debug')
         self.bin = Path(bin_dir)
         self.record = _bool('record', cfg['record'])
+        self.live_view = _bool('live', cfg['live'])
+        self.live_port = _number('live_port', cfg['live_port'], int)
+        if self.live_port > 65535:
+            raise ValueError('launch argument live_port must be a TCP port 0..65535, got '
+                             f'{cfg["live_port"]!r}')
+        self.live_printed = False
         self.respawn = _bool('respawn', cfg['respawn'])
         self.respawn_delay = _number('respawn_delay', cfg['respawn_delay'])
         self.respawn_limit = _number('respawn_limit', cfg['respawn_limit'], int)
@@ -163,6 +171,8 @@ class Suite:
         for n in self.nodes:
             if not os.access(self.bin / n, os.X_OK):
                 raise ValueError(f'missing binary {self.bin}/{n} (cargo build --workspace --bins)')
+        if self.live_view and not os.access(self.bin / 'live_view', os.X_OK):
+            raise ValueError(f'missing binary {self.bin}/live_view (cargo build --workspace --bins)')
         if self.record and not os.access(self.bin / 'recorder', os.X_OK):
             _eprint(f'note: {self.bin}/recorder not built; running without recording')
             self.record = False
@@ -230,6 +240,8 @@ class Suite:
                '-p', f'sensor_seed:={c["sensor_seed"]}', '-p', f'perception:={self.perception}',
                '-p', f'record:={"true" if self.record else "false"}',
                '-p', f'backend:={self.backend}']
+        if self.live_view:
+            sim += ['-p', 'live:=true']
         if c['duration']:
             sim += ['-p', f'max_run_s:={c["duration"]}']
         if c['warm_up']:
@@ -259,6 +271,9 @@ class Suite:
             if c[key]:
                 rec += ['-p', f'{param}:={c[key]}']
         self.base_args['recorder'] = rec
+        self.base_args['live_view'] = [
+            '--ros-args', '--params-file', str(cfg / 'live_view.param.yaml'),
+            '-p', 'use_sim_time:=true', '-p', f'port:={self.live_port}', *ns]
         for i, fargs in enumerate(self.faults, 1):
             self.base_args[f'fault_injector_{i}'] = [
                 '--ros-args', '--params-file', str(cfg / 'suite.param.yaml'),
@@ -284,6 +299,7 @@ class Suite:
     def start_nodes(self, gaps_file: Optional[str]) -> List[Action]:
         self.own_args(gaps_file)
         order = (['recorder'] if self.record else []) + \
+            (['live_view'] if self.live_view else []) + \
             [f'fault_injector_{i}' for i in range(1, len(self.faults) + 1)] + \
             [n for n in self.nodes if n != 'sim_bridge'] + ['sim_bridge']
         return [self.process(n, self.base_args[n]) for n in order]
@@ -328,6 +344,13 @@ class Suite:
 
     def on_stdout(self, event):
         self._write(event, '.out')
+        if self.names[id(event.action)] == 'live_view' and not self.live_printed:
+            # Its address once it listens (the bound port with live_port:=0), as run_suite.sh.
+            for ln in event.text.decode(errors='replace').splitlines():
+                if ln.startswith('live: '):
+                    print(ln, flush=True)
+                    self.live_printed = True
+                    break
 
     def on_stderr(self, event):
         self._write(event, '.log')

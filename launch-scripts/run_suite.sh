@@ -19,6 +19,10 @@
 #   --bag-dir DIR       directory the bag is written into (default: bags/ of the working directory)
 #   --bag-name NAME     bag name (default: riskmerge_YYYYmmdd_HHMMSS, UTC)
 #   --bag-form F        directory (NAME/NAME_0.mcap + metadata.yaml, default) | file (NAME.mcap)
+#   --live              also start the live_view node: the suite's topics over the Foxglove
+#                       WebSocket protocol, for the Foxglove app or Lichtblick (prints
+#                       `live: ws://127.0.0.1:PORT` once it listens)
+#   --live-port N       port of --live (default 8765; 0 = any free port)
 #   --no-build          do not run cargo build
 #   --log-dir DIR       node logs (default: a new directory under ${TMPDIR:-/tmp})
 #   --domain N          ROS_DOMAIN_ID (default: the environment's, else 0)
@@ -54,6 +58,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 condition=near-congested strategy=risk seed=1 sensor_seed=1 clock=lockstep
 perception=ground-truth backend=builtin duration="" warm_up="" timeout=600 record=1 build=1 log_dir=""
 rec_args=()
+live=0 live_port=8765
 namespace=""
 rt_priority=10
 respawn=0 respawn_delay=1 respawn_limit=5
@@ -61,7 +66,7 @@ declare -A node_args=()
 faults=()
 if [ "$scenario" = lane-change ]; then strategy=risk; fi
 
-usage() { sed -n '5,45p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '5,49p' "$root/launch-scripts/run_suite.sh" | sed 's/^# \{0,1\}//'; }
 need() { [ $# -ge 2 ] || { echo "option $1 needs a value" >&2; exit 2; }; }
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -79,6 +84,8 @@ while [ $# -gt 0 ]; do
     --bag-dir) need "$@"; rec_args+=(-p "output_dir:=$2"); shift 2 ;;
     --bag-name) need "$@"; rec_args+=(-p "bag_name:=$2"); shift 2 ;;
     --bag-form) need "$@"; rec_args+=(-p "form:=$2"); shift 2 ;;
+    --live) live=1; shift ;;
+    --live-port) need "$@"; live_port=$2; shift 2 ;;
     --no-build) build=0; shift ;;
     --log-dir) need "$@"; log_dir=$2; shift 2 ;;
     --domain) need "$@"; export ROS_DOMAIN_ID=$2; shift 2 ;;
@@ -96,6 +103,8 @@ while [ $# -gt 0 ]; do
 done
 case "$clock" in lockstep|realtime) ;; *) echo "--clock must be lockstep or realtime" >&2; exit 2 ;; esac
 case "$backend" in builtin|sumo) ;; *) echo "--backend must be builtin or sumo" >&2; exit 2 ;; esac
+[[ "$live_port" =~ ^[0-9]{1,5}$ ]] && [ "$live_port" -le 65535 ] \
+  || { echo "--live-port must be a TCP port 0..65535 (got '$live_port')" >&2; exit 2; }
 if [ -n "$namespace" ]; then
   # A ROS namespace: /name(/name)*, names of letters, digits and _ not starting with a digit.
   [[ "$namespace" =~ ^(/[A-Za-z_][A-Za-z0-9_]*)+$ ]] \
@@ -116,6 +125,8 @@ nodes=(sim_bridge risk_assessment planner controller)
 for n in "${nodes[@]}"; do
   [ -x "$bin/$n" ] || { echo "missing binary $bin/$n (cargo build --workspace --bins)" >&2; exit 2; }
 done
+[ "$live" = 1 ] && [ ! -x "$bin/live_view" ] && {
+  echo "missing binary $bin/live_view (cargo build --workspace --bins)" >&2; exit 2; }
 if [ "$record" = 1 ] && [ ! -x "$bin/recorder" ]; then
   echo "note: $bin/recorder not built; running without recording" >&2; record=0
 fi
@@ -160,6 +171,7 @@ sim_args=(--params-file "$cfg/sim_bridge.param.yaml" --params-file "$map_file"
   -p "kind:=$scenario" -p "condition:=$condition" -p "strategy:=$strategy" -p "seed:=$seed"
   -p "sensor_seed:=$sensor_seed" -p "perception:=$perception" -p "record:=$record_flag"
   -p "backend:=$backend")
+[ "$live" = 1 ] && sim_args+=(-p live:=true)
 [ -n "$duration" ] && sim_args+=(-p "max_run_s:=$duration")
 [ -n "$warm_up" ] && sim_args+=(-p "warm_up_s:=$warm_up")
 planner_args=(--params-file "$cfg/planner.param.yaml" -p "scenario:=$planner_scenario"
@@ -270,6 +282,23 @@ respawn_node() {
 if [ "$record" = 1 ]; then
   start recorder --ros-args --params-file "$root/config/recorder.param.yaml" -p use_sim_time:=true \
     "${ns_args[@]}" "${rec_args[@]}"
+fi
+if [ "$live" = 1 ]; then
+  start live_view --ros-args --params-file "$root/config/live_view.param.yaml" -p use_sim_time:=true \
+    -p "port:=$live_port" "${ns_args[@]}"
+  # Its address once it listens (the bound port with --live-port 0).
+  live_line=""
+  for _ in $(seq 100); do
+    live_line=$(grep -m1 '^live: ' "$log_dir/live_view.out" 2>/dev/null) && break
+    kill -0 "${pids[-1]}" 2>/dev/null || break
+    sleep 0.1
+  done
+  if [ -z "$live_line" ]; then
+    echo "live_view did not start (logs: $log_dir/live_view.log)" >&2
+    tail -n 5 "$log_dir/live_view.log" >&2
+    exit 1
+  fi
+  echo "$live_line"
 fi
 for i in "${!faults[@]}"; do
   read -r -a fargs <<<"${faults[$i]}"

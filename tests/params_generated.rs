@@ -43,6 +43,7 @@ fn a_hand_edited_default_is_reported_with_the_regenerate_command() {
         "crates/sensors/README.md",
         "nodes/sim_bridge/README.md",
         "nodes/recorder/README.md",
+        "nodes/live_view/README.md",
         "nodes/suite/README.md",
         "crates/map/README.md",
     ] {

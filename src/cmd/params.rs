@@ -112,6 +112,7 @@ fn map(
 fn entries() -> anyhow::Result<Vec<Entry>> {
     use riskmerge_autoware_adapter::AdapterConfig;
     use riskmerge_control::ControllerConfig;
+    use riskmerge_live_view::LiveViewConfig;
     use riskmerge_map::MapConfig;
     use riskmerge_node::params::SuiteParams;
     use riskmerge_perception::PerceptionConfig;
@@ -166,6 +167,11 @@ fn entries() -> anyhow::Result<Vec<Entry>> {
             "config/recorder.param.yaml",
             "nodes/recorder/schema/recorder.schema.json",
             "nodes/recorder/README.md",
+        )?,
+        node::<LiveViewConfig>(
+            "config/live_view.param.yaml",
+            "nodes/live_view/schema/live_view.schema.json",
+            "nodes/live_view/README.md",
         )?,
         Entry {
             doc: suite,

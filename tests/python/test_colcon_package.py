@@ -61,7 +61,7 @@ CAPTURE = Path(__file__).resolve().parent / 'launch_ros_capture.launch.py'
 PKG = 'riskmerge'
 # The node executables (test_node_help.py's list) and the CLI that gap50 / gap85 need.
 NODES = ['sim_bridge', 'perception', 'risk_assessment', 'planner', 'controller', 'recorder',
-         'fault_injector', 'autoware_adapter']
+         'fault_injector', 'autoware_adapter', 'live_view']
 EXECUTABLES = sorted(NODES + ['riskmerge'])
 # What tests/run.sh builds: the same cargo arguments find every artifact fresh.
 CARGO_ARGS = ['--workspace', '--bins', '--examples']
@@ -265,7 +265,7 @@ def test_ros2_run_finds_every_node(installed: dict, ament_index):
 # The node binaries that must not link the simulator nor the harness (docs/architecture.md);
 # sim_bridge does, and shows the check finds them.
 NO_SIMULATOR = ['perception', 'risk_assessment', 'planner', 'controller', 'recorder',
-                'autoware_adapter']
+                'autoware_adapter', 'live_view']
 SIMULATOR_CRATES = [b'riskmerge_sim_bridge', b'riskmerge_run', b'riskmerge_experiment']
 
 

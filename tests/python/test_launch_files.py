@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -49,9 +50,13 @@ WALL_CLOCK = {'wall_s', 'real_time_factor'}
 MERGE = {'seed': '3', 'warm_up': '20', 'duration': '40', 'perception': 'sensors'}
 LANE_CHANGE = {'seed': '1', 'warm_up': '20', 'duration': '30'}
 SHELL_OPTION = {'seed': '--seed', 'warm_up': '--warm-up', 'duration': '--duration',
-                'perception': '--perception', 'namespace': '--namespace'}
+                'perception': '--perception', 'namespace': '--namespace',
+                'live_port': '--live-port'}
 # The merge with the whole suite in a namespace (launch argument namespace:=/av1).
 NAMESPACED = {**MERGE, 'perception': 'ground-truth', 'namespace': '/av1'}
+# The merge with the live view (launch arguments live:=true live_port:=0, merge.sh --live
+# --live-port 0: any free port).
+LIVE = {**MERGE, 'live': 'true', 'live_port': '0'}
 
 
 def env(tmp_path: Path) -> dict[str, str]:
@@ -143,7 +148,10 @@ def run_shell(script: str, opts: dict[str, str], tmp_path: Path) -> dict[str, An
             '--log-dir', str(log_dir), '--bag-dir', str(tmp_path / 'bags'),
             '--bag-name', 'shell']
     for k, v in opts.items():
-        args += [SHELL_OPTION[k], v]
+        if k == 'live':
+            args += ['--live'] if v == 'true' else []
+        else:
+            args += [SHELL_OPTION[k], v]
     p = subprocess.run(args, env=env(tmp_path), capture_output=True, text=True, timeout=360,
                        start_new_session=True)
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-3000:]
@@ -169,6 +177,11 @@ def merge_sh(tmp_path_factory) -> dict[str, Any]:
 @pytest.fixture(scope='module')
 def namespaced_sh(tmp_path_factory) -> dict[str, Any]:
     return run_shell('merge.sh', NAMESPACED, tmp_path_factory.mktemp('namespaced_sh'))
+
+
+@pytest.fixture(scope='module')
+def live_sh(tmp_path_factory) -> dict[str, Any]:
+    return run_shell('merge.sh', LIVE, tmp_path_factory.mktemp('live_sh'))
 
 
 @pytest.fixture(scope='module')
@@ -202,6 +215,12 @@ def check_like_shell(distro: str, launch_file: str, opts: dict[str, str], shell:
     assert 'sim_bridge' in names and 'recorder' in names
     if opts.get('perception') == 'sensors':
         assert 'perception' in names
+    assert ('live_view' in names) == (opts.get('live') == 'true'), names
+    if opts.get('live') == 'true':
+        # The bound address, printed by the launch as by merge.sh (any free port here).
+        url = line_of(p.stdout, 'live: ')
+        assert re.fullmatch(r'ws://127\.0\.0\.1:[1-9][0-9]*', url), url
+        assert (log_dir / 'live_view.out').read_text().startswith(f'live: {url}\n')
     for n in names:
         mine, theirs = argv_of(log_dir, n), argv_of(shell['log_dir'], n)
         if n == 'recorder':
@@ -246,6 +265,16 @@ def test_namespaced_merge_launch_equals_merge_sh(distro: str, ros2_launch, names
     check_like_shell(distro, 'merge.launch.xml', NAMESPACED, namespaced_sh, tmp_path)
     assert '-r' in argv_of(namespaced_sh['log_dir'], 'planner')
     assert '__ns:=/av1' in argv_of(namespaced_sh['log_dir'], 'planner')
+
+
+def test_live_merge_launch_equals_merge_sh(ros2_launch, live_sh, tmp_path: Path):
+    """live:=true starts the live view as merge.sh --live does: the same argv for it and for
+    sim_bridge (-p live:=true), the same summary and bag (the live view changes no step), and
+    the `live: ws://...` line. One distro: the live view adds nothing distro-specific."""
+    check_like_shell('jazzy', 'merge.launch.xml', LIVE, live_sh, tmp_path)
+    sim = argv_of(live_sh['log_dir'], 'sim_bridge')
+    assert 'live:=true' in sim, sim
+    assert 'port:=0' in argv_of(live_sh['log_dir'], 'live_view')
 
 
 @pytest.mark.parametrize('distro', DISTROS)

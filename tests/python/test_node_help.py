@@ -26,12 +26,12 @@ import test_bags as bags
 REPO = Path(__file__).resolve().parents[2]
 CONFIG = REPO / "config"
 NODES = ["sim_bridge", "perception", "risk_assessment", "planner", "controller", "recorder",
-         "fault_injector", "autoware_adapter"]
+         "fault_injector", "autoware_adapter", "live_view"]
 # The node's own section of its shipped parameter file (the recorder reads no suite file).
 OWN = {"sim_bridge": "sim_bridge.param.yaml", "perception": "perception.param.yaml",
        "risk_assessment": "risk_assessment.param.yaml", "planner": "planner.param.yaml",
        "controller": "controller.param.yaml", "recorder": "recorder.param.yaml",
-       "autoware_adapter": "autoware_adapter.param.yaml"}
+       "autoware_adapter": "autoware_adapter.param.yaml", "live_view": "live_view.param.yaml"}
 SUITE_NODES = ["sim_bridge", "perception", "risk_assessment", "planner", "controller",
                "autoware_adapter"]
 MAP_NODES = ["sim_bridge", "perception", "planner", "controller", "autoware_adapter"]

@@ -97,6 +97,51 @@ pub fn writers(ctx: &RosContext) -> Vec<Endpoint> {
     out
 }
 
+/// A topic as its publishers offer it: the type they agree on and each one's QoS.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OfferedTopic {
+    /// ROS topic name.
+    pub topic: String,
+    /// ROS type name (the first publisher's, when they disagree).
+    pub type_name: String,
+    /// The QoS each publisher of that type offers.
+    pub offers: Vec<QosProfile>,
+}
+
+/// The topics of [`writers`] (those `skip` does not reject), each with its type and the QoS
+/// every publisher offers, sorted by topic: what a recorder or a bridge subscribes to. A
+/// publisher of another type than the topic's first one is left out, with a warning.
+pub fn offered_topics(ctx: &RosContext, skip: impl Fn(&str) -> bool) -> Vec<OfferedTopic> {
+    let mut out: Vec<OfferedTopic> = Vec::new();
+    for w in writers(ctx) {
+        if skip(&w.topic) {
+            continue;
+        }
+        // `writers` is sorted by topic: a topic's publishers are adjacent.
+        match out.last_mut() {
+            Some(t) if t.topic == w.topic => {
+                if t.type_name == w.type_name {
+                    t.offers.push(w.qos);
+                } else {
+                    log::warn!(
+                        "topic {}: publishers disagree on the type ({} vs {}); using {}",
+                        w.topic,
+                        t.type_name,
+                        w.type_name,
+                        t.type_name
+                    );
+                }
+            }
+            _ => out.push(OfferedTopic {
+                topic: w.topic,
+                type_name: w.type_name,
+                offers: vec![w.qos],
+            }),
+        }
+    }
+    out
+}
+
 /// Every reader of another participant on a ROS topic, sorted by topic.
 pub fn readers(ctx: &RosContext) -> Vec<Endpoint> {
     let mut out: Vec<Endpoint> = ctx

@@ -24,6 +24,10 @@ pub struct BridgeParams {
     /// A recorder runs: sim_bridge starts only once it reads every pipeline topic, so the
     /// bag holds every message of the run.
     pub record: bool,
+    /// A live_view node runs (launchers' `--live`): sim_bridge starts only once it reads
+    /// every topic waited for, too (its readers would otherwise stand in for a node's or
+    /// the recorder's in the counts).
+    pub live: bool,
     /// Lockstep: give up when a step is not answered within this (s, wall clock).
     pub step_timeout_s: f64,
     /// Give up when the other nodes are not discovered within this (s, wall clock).
@@ -53,6 +57,7 @@ impl Default for BridgeParams {
             sensor_seed: 1,
             perception: PerceptionKind::GroundTruth,
             record: false,
+            live: false,
             step_timeout_s: 10.0,
             start_timeout_s: 30.0,
             resend_s: 0.5,

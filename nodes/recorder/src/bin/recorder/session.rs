@@ -11,7 +11,7 @@ use riskmerge_recorder::config::Scope;
 use riskmerge_recorder::qos::adapt_request;
 use riskmerge_recorder::sequence::SequenceTracker;
 use riskmerge_recorder::{BagError, BagWriter, ChannelId, ChannelSpec, OfferedQos, RecorderConfig};
-use riskmerge_ros::graph::writers;
+use riskmerge_ros::graph::{OfferedTopic, offered_topics};
 use riskmerge_ros::{NodeHandle, RawSubscription, RosError};
 
 /// Why recording stopped.
@@ -158,28 +158,15 @@ impl Session {
 
     /// Subscribes to every newly discovered topic that is wanted and of a known type.
     pub fn discover(&mut self, node: &mut NodeHandle) -> Result<(), SessionError> {
-        let mut by_topic: BTreeMap<String, (String, Vec<riskmerge_ros::QosProfile>)> =
-            BTreeMap::new();
-        for w in writers(node.context()) {
-            if self.topics.contains_key(&w.topic) || self.ignored.contains(&w.topic) {
-                continue;
-            }
-            let entry = by_topic
-                .entry(w.topic.clone())
-                .or_insert_with(|| (w.type_name.clone(), Vec::new()));
-            if entry.0 == w.type_name {
-                entry.1.push(w.qos.clone());
-            } else {
-                log::warn!(
-                    "topic {}: publishers disagree on the type ({} vs {}); using {}",
-                    w.topic,
-                    entry.0,
-                    w.type_name,
-                    entry.0
-                );
-            }
-        }
-        for (topic, (type_name, offers)) in by_topic {
+        let offered = offered_topics(node.context(), |t| {
+            self.topics.contains_key(t) || self.ignored.contains(t)
+        });
+        for OfferedTopic {
+            topic,
+            type_name,
+            offers,
+        } in offered
+        {
             if !self.config.wants_in(&topic, &self.scope) {
                 log::debug!("not recording {topic} (parameters)");
                 self.ignored.insert(topic);

@@ -177,6 +177,7 @@ fn run(
         node,
         run.perception,
         run.record,
+        run.live,
         run.start_timeout_s,
         shutdown,
     )?;

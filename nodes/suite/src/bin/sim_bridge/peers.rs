@@ -13,11 +13,15 @@ use riskmerge_ros::{NodeHandle, Shutdown};
 use riskmerge_run::PerceptionKind;
 
 /// Waits until the other nodes are discovered (within `start_timeout_s` of wall time);
-/// with `record`, also until the recorder subscribed to every topic.
+/// with `record`, also until the recorder subscribed to every topic; with `live`, until the
+/// live view did too (one reader more on each: discovery counts readers, not whose they
+/// are, so an unawaited live view would let a step go out before a node or the recorder
+/// reads it).
 pub fn wait_for_peers(
     node: &NodeHandle,
     perception: PerceptionKind,
     record: bool,
+    live: bool,
     start_timeout_s: f64,
     shutdown: &Shutdown,
 ) -> Result<(), NodeError> {
@@ -31,6 +35,7 @@ pub fn wait_for_peers(
         PerceptionKind::GroundTruth => (resolve(topics::SURROUNDINGS)?, 3),
         PerceptionKind::Sensors => (resolve(topics::GPS)?, 1),
     };
+    let readers = readers + usize::from(live);
     let mut ok = node.wait_until(|n| n.publisher_count(&command), 1, timeout, shutdown)
         && node.wait_until(|n| n.publisher_count(&state), 1, timeout, shutdown)
         && node.wait_until(|n| n.publisher_count(&events), 1, timeout, shutdown)
@@ -40,8 +45,11 @@ pub fn wait_for_peers(
             timeout,
             shutdown,
         );
-    if ok && record {
-        // Readers besides the suite's own: the recorder's (it subscribes as it discovers).
+    if ok && (record || live) {
+        // Readers besides the suite's own: the recorder's and the live view's (each
+        // subscribes as it discovers). The counts below are the suite's own readers plus
+        // the recorder's one.
+        let extra = usize::from(live);
         let mut wanted = vec![
             (resolve(topics::GROUND_TRUTH)?, 1),
             (resolve(topics::SIM_EVENTS)?, 1),
@@ -55,18 +63,25 @@ pub fn wait_for_peers(
         ];
         match perception {
             PerceptionKind::GroundTruth => {
-                wanted.push((input_topic.clone(), readers + 1));
+                // `readers` already counts the live view's.
+                wanted.push((input_topic.clone(), readers + 1 - extra));
                 wanted.push((resolve(topics::ODOMETRY)?, 1));
             }
             // Perception reads /odom too.
             PerceptionKind::Sensors => wanted.push((resolve(topics::ODOMETRY)?, 2)),
         }
         for (topic, n) in &wanted {
-            ok = ok && node.wait_until(|h| h.subscription_count(topic), *n, timeout, shutdown);
+            let n = n - usize::from(!record) + extra;
+            ok = ok && node.wait_until(|h| h.subscription_count(topic), n, timeout, shutdown);
         }
         if !ok {
+            let who = match (record, live) {
+                (true, true) => "the recorder and the live view did",
+                (true, false) => "the recorder did",
+                _ => "the live view did",
+            };
             return Err(NodeError::Run(format!(
-                "record is true but the recorder did not subscribe to every topic within {start_timeout_s} s"
+                "record is {record}, live is {live}, but {who} not subscribe to every topic within {start_timeout_s} s"
             )));
         }
     }
