@@ -192,7 +192,11 @@ def test_std_copies_match_ros2_jazzy():
                  'geometry_msgs/msg/Point32',
                  'nav_msgs/msg/Odometry', 'tf2_msgs/msg/TFMessage',
                  'geometry_msgs/msg/PoseWithCovariance', 'geometry_msgs/msg/TwistWithCovariance',
-                 'geometry_msgs/msg/Transform', 'geometry_msgs/msg/TransformStamped'):
+                 'geometry_msgs/msg/Transform', 'geometry_msgs/msg/TransformStamped',
+                 # The scene markers (issue 20 item 2), verbatim from ros2/common_interfaces.
+                 'visualization_msgs/msg/Marker', 'visualization_msgs/msg/MarkerArray',
+                 'visualization_msgs/msg/MeshFile', 'visualization_msgs/msg/UVCoordinate',
+                 'std_msgs/msg/ColorRGBA', 'sensor_msgs/msg/CompressedImage'):
         assert name in std_names and name not in missing, name
     for name in std_names:
         if name in missing:
