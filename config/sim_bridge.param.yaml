@@ -342,3 +342,9 @@ sim_bridge:
       speed_zone_behind_m: 200.0
       # ... to this far downstream (m). Allowed: [0, inf).
       speed_zone_ahead_m: 100.0
+    # The scene markers (`/scene/road` once, `/scene/markers` at `scene.rate_hz`).
+    scene:
+      # Rate of `/scene/markers` (Hz, sim time): every `round(1 / (rate_hz · dt))`-th step (at
+      # least every step), from the first. Output only: the run is the same at any rate.
+      # Allowed: (0, inf).
+      rate_hz: 10.0

@@ -51,6 +51,26 @@ pub const TF: &str = "tf";
 /// Transforms that never change (`tf2_msgs/TFMessage`): `base_link` → the sensor frames.
 pub const TF_STATIC: &str = "tf_static";
 
+/// The road as markers (`visualization_msgs/MarkerArray`, frame `map`: surfaces and lane
+/// lines, namespace `lanes`), published once by sim_bridge, transient local ([`scene_road`]).
+pub const SCENE_ROAD: &str = "scene/road";
+/// The moving scene as markers (`visualization_msgs/MarkerArray`, frame `map`: `DELETEALL`,
+/// then every vehicle's footprint in `vehicles`, the AV's in `av`, the AV's risk and the
+/// lead / lag labels in `risk`), by sim_bridge at its `scene.rate_hz` ([`scene`]).
+pub const SCENE_MARKERS: &str = "scene/markers";
+
+/// QoS of `/scene/markers`: reliable, volatile, keep last 10 — what RViz's and Foxglove's
+/// marker displays expect of a visualization topic (rclcpp's default QoS).
+pub fn scene() -> QosProfile {
+    qos::reliable(10)
+}
+
+/// QoS of `/scene/road`: reliable, transient local, keep last 1 (as `/tf_static`): published
+/// once, a display that subscribes later still gets it.
+pub fn scene_road() -> QosProfile {
+    qos::latched()
+}
+
 /// History depth of `/tf` (tf2's `DynamicBroadcasterQoS`).
 pub const TF_DEPTH: usize = 100;
 

@@ -20,6 +20,8 @@
 //! - [`sensors`]: the AV's simulated sensors ([`SensorSuite`]) on the ground truth.
 //! - [`localization`]: the AV's frames (`/tf`, `/tf_static`) and, for ground-truth runs, its
 //!   exact odometry (`/odom`) ([`Localization`]).
+//! - [`scene`]: the road, the vehicles and the AV's risk as `visualization_msgs/MarkerArray`s
+//!   (`/scene/road`, `/scene/markers`) for RViz and Foxglove's 3D panel.
 #![warn(missing_docs)]
 
 pub mod backend;
@@ -40,6 +42,7 @@ mod outcome;
 mod params;
 mod queries;
 pub mod road;
+pub mod scene;
 pub mod sensors;
 mod sim;
 pub mod sumo;

@@ -47,6 +47,24 @@ pub struct BridgeParams {
     /// The measurements of the run summary (METHOD §9): τ, Δk, Gipps (defaults: the shipped
     /// risk configuration's), the end rule and the speed windows.
     pub monitor: MonitorConfig,
+    /// The scene markers (`/scene/road` once, `/scene/markers` at `scene.rate_hz`).
+    pub scene: SceneParams,
+}
+
+/// sim_bridge's scene markers for RViz and Foxglove's 3D panel
+/// (`riskmerge_sim_bridge::scene`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneParams {
+    /// Rate of `/scene/markers` (Hz, sim time): every `round(1 / (rate_hz · dt))`-th step
+    /// (at least every step), from the first. Output only: the run is the same at any rate.
+    pub rate_hz: f64,
+}
+
+impl Default for SceneParams {
+    fn default() -> Self {
+        SceneParams { rate_hz: 10.0 }
+    }
 }
 
 impl Default for BridgeParams {
@@ -65,6 +83,7 @@ impl Default for BridgeParams {
             hold_decel_mps2: 4.0,
             progress_s: 1.0,
             monitor: MonitorConfig::default(),
+            scene: SceneParams::default(),
         }
     }
 }
@@ -86,5 +105,6 @@ impl NodeConfig for BridgeParams {
         );
         c.range("progress_s", self.progress_s, Range::non_negative());
         c.group("monitor", |c| self.monitor.validate(c));
+        c.group("scene", |c| c.range("rate_hz", self.scene.rate_hz, pos));
     }
 }

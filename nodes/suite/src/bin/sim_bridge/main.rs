@@ -8,6 +8,10 @@
 //! `riskmerge_sim_bridge::localization`) — and, per its parameter `perception`, either the
 //! AV's raw sensors (`riskmerge_sensors`: two lane cameras, four radars, GPS) or the exact
 //! ground-truth `Surroundings` the in-process runner uses; applies `/control/command`.
+//! For RViz and Foxglove's 3D panel it publishes the scene as markers
+//! (`riskmerge_sim_bridge::scene`): `/scene/road` once (transient local) and `/scene/markers`
+//! at `scene.rate_hz`, whose text shows the newest `/risk/merge` / `/risk/lane_change` it read
+//! (output only: the run does not depend on them).
 //! Clock modes (`suite.clock_mode`):
 //! `lockstep` (step k advances once `/control/command` and `/planner/state` stamped t_k have
 //! arrived, [`step`]) and `realtime` (`suite.rate_hz` on the wall clock; missed steps
@@ -35,7 +39,7 @@ mod params;
 mod peers;
 mod step;
 
-use outputs::Outputs;
+use outputs::{LatestRisk, Outputs};
 use params::{Setup, check_map, configure_for};
 use step::{Answer, Answers, await_step};
 
@@ -68,6 +72,34 @@ struct Inputs {
     command: RosSubscription<AckermannDriveStamped>,
     state: RosSubscription<PlannerState>,
     events: RosSubscription<ManeuverEvent>,
+    /// The AV's risk, only for the scene's text (never for the run).
+    merge_risk: RosSubscription<MergeRisk>,
+    lane_change_risk: RosSubscription<LaneChangeRisk>,
+}
+
+/// Takes every waiting risk message into `latest` (bounded, so a flood cannot stall the
+/// step); the scene shows the newest by stamp.
+fn take_risk(inputs: &Inputs, latest: &mut LatestRisk, counters: &mut Counters) {
+    for _ in 0..1000 {
+        match inputs.merge_risk.take() {
+            Ok(Some((m, _))) => latest.merge(m),
+            Ok(None) => break,
+            Err(e) => {
+                counters.malformed += 1;
+                log::debug!("{e}");
+            }
+        }
+    }
+    for _ in 0..1000 {
+        match inputs.lane_change_risk.take() {
+            Ok(Some((m, _))) => latest.lane_change(m),
+            Ok(None) => break,
+            Err(e) => {
+                counters.malformed += 1;
+                log::debug!("{e}");
+            }
+        }
+    }
 }
 
 /// Takes every waiting sample of `sub` into `into`.
@@ -144,27 +176,18 @@ fn run(
     let mission = sim.mission();
     let mut out = Outputs::new(node, setup)?;
     // Transient local: readers that join later (the recorder, RViz) still get it.
-    out.publish_static(sim.time())?;
+    out.publish_static(sim.as_ref(), sim.time())?;
     let inputs = Inputs {
         command: node.subscription(topics::COMMAND, topics::pipeline())?,
         state: node.subscription(topics::PLANNER_STATE, topics::pipeline())?,
         events: node.subscription(topics::PLANNER_EVENTS, topics::events())?,
+        merge_risk: node.subscription(topics::MERGE_RISK, topics::pipeline())?,
+        lane_change_risk: node.subscription(topics::LANE_CHANGE_RISK, topics::pipeline())?,
     };
-    // For the progress line only: the last posteriors of the scenario's risk message.
-    let merge_risk = match spec.kind {
-        ScenarioKind::Merge => {
-            Some(node.subscription::<MergeRisk>(topics::MERGE_RISK, topics::pipeline())?)
-        }
-        ScenarioKind::LaneChange => None,
-    };
-    let lane_change_risk = match spec.kind {
-        ScenarioKind::LaneChange => {
-            Some(node.subscription::<LaneChangeRisk>(topics::LANE_CHANGE_RISK, topics::pipeline())?)
-        }
-        ScenarioKind::Merge => None,
-    };
+    // The progress line and the scene's text read the same subscriptions (Inputs).
     let mut progress = Progress::new(run.progress_s);
     let mut risk_view = RiskView::None;
+    let mut latest_risk = LatestRisk::default();
     let diag_in = node.subscription::<DiagnosticArray>(
         riskmerge_ros::diagnostics::DIAGNOSTICS_TOPIC,
         riskmerge_ros::qos::diagnostics(),
@@ -232,8 +255,11 @@ fn run(
         }
         let now = sim.time();
         let ros_now = RosTime::from_nanos(to_nanos(&from_sec(now)));
-        let msgs = out.build(sim.as_ref(), step, &mut source)?;
+        take_risk(&inputs, &mut latest_risk, &mut counters);
+        let msgs = out.build(sim.as_ref(), step, &mut source, &latest_risk)?;
         out.publish(&msgs, ros_now)?;
+        // After the pipeline's messages (and /clock): the scene is output only.
+        out.publish_scene(&msgs)?;
         match suite.clock_mode {
             ClockMode::Lockstep => {
                 let answer = await_step(
@@ -301,11 +327,18 @@ fn run(
         }
         monitor.sample(sim.as_ref(), step);
         if progress.due(now) {
-            if let Some((m, _)) = merge_risk.as_ref().and_then(|r| r.take_latest()) {
-                risk_view = RiskView::from(&m);
-            }
-            if let Some((m, _)) = lane_change_risk.as_ref().and_then(|r| r.take_latest()) {
-                risk_view = RiskView::from(&m);
+            // The scenario's risk message: the newest read (take_risk, every step).
+            match spec.kind {
+                ScenarioKind::Merge => {
+                    if let Some(m) = &latest_risk.merge {
+                        risk_view = RiskView::from(m);
+                    }
+                }
+                ScenarioKind::LaneChange => {
+                    if let Some(m) = &latest_risk.lane_change {
+                        risk_view = RiskView::from(m);
+                    }
+                }
             }
             // A closed stdout (a reader gone) must not end the run: the line is only shown.
             let _ = writeln!(
@@ -418,6 +451,7 @@ fn help() -> Result<NodeHelp, String> {
     use riskmerge_msgs::rosgraph_msgs::msg::Clock;
     use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
     use riskmerge_msgs::tf2_msgs::msg::TFMessage;
+    use riskmerge_msgs::visualization_msgs::msg::MarkerArray;
     use riskmerge_node::help::{Direction::In, Direction::Out, TopicDoc};
     let q = topics::pipeline;
     let sensors = "perception: sensors";
@@ -428,6 +462,8 @@ fn help() -> Result<NodeHelp, String> {
         TopicDoc::of::<TFMessage>(Out, topics::TF, topics::tf()),
         TopicDoc::of::<TFMessage>(Out, topics::TF_STATIC, topics::tf_static()),
         TopicDoc::of::<Odometry>(Out, topics::ODOMETRY, q()),
+        TopicDoc::of::<MarkerArray>(Out, topics::SCENE_ROAD, topics::scene_road()),
+        TopicDoc::of::<MarkerArray>(Out, topics::SCENE_MARKERS, topics::scene()),
         TopicDoc::of::<Surroundings>(Out, topics::SURROUNDINGS, q())
             .only("perception: ground-truth"),
     ];
@@ -448,10 +484,13 @@ fn help() -> Result<NodeHelp, String> {
         topics::PLANNER_EVENTS,
         topics::events(),
     ));
-    t.push(TopicDoc::of::<MergeRisk>(In, topics::MERGE_RISK, q()).only("merge: progress line"));
+    t.push(
+        TopicDoc::of::<MergeRisk>(In, topics::MERGE_RISK, q())
+            .only("the scene's text; merge: the progress line"),
+    );
     t.push(
         TopicDoc::of::<LaneChangeRisk>(In, topics::LANE_CHANGE_RISK, q())
-            .only("lane change: progress line"),
+            .only("the scene's text; lane change: the progress line"),
     );
     t.push(TopicDoc::of::<DiagnosticArray>(
         In,
@@ -492,6 +531,13 @@ fn help() -> Result<NodeHelp, String> {
              0); its twist the speed (linear.x) and yaw rate (angular.z) of the wheel odometry \
              with its noise variances (perception: sensors), or exact with variance 0 \
              (ground-truth); linear.y is not measured (variance 1e6).",
+            "Scene (RViz, Foxglove's 3D panel; config/foxglove/riskmerge_layout.json): \
+             /scene/road (transient local, once) the road in frame map (surfaces, lane lines \
+             solid or dashed as painted, the merge area); /scene/markers every \
+             scene.rate_hz (sim time) DELETEALL then every vehicle's footprint (ns vehicles, \
+             id = simulator id), the AV's (ns av), the AV's newest /risk/merge and \
+             /risk/lane_change as text and labels on its ground-truth lead and lag in the \
+             target lane (ns risk). /risk/* are read for that text only.",
         ],
     })
 }

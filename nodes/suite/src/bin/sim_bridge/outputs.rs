@@ -3,19 +3,21 @@
 use riskmerge_msgs::nav_msgs::msg::Odometry;
 use riskmerge_msgs::radar_msgs::msg::RadarTracks;
 use riskmerge_msgs::riskmerge_msgs::msg::{
-    LaneMarking, ManeuverEvent, Surroundings, TrafficState, VehicleState,
+    LaneChangeRisk, LaneMarking, ManeuverEvent, MergeRisk, Surroundings, TrafficState, VehicleState,
 };
 use riskmerge_msgs::sensor_msgs::msg::NavSatFix;
 use riskmerge_msgs::std_msgs::msg::Header;
 use riskmerge_msgs::tf2_msgs::msg::TFMessage;
 use riskmerge_msgs::time::from_sec;
+use riskmerge_msgs::visualization_msgs::msg::MarkerArray;
 use riskmerge_node::NodeError;
 use riskmerge_node::topics;
 use riskmerge_ros::{ClockPublisher, NodeHandle, RosPublisher, RosTime};
 use riskmerge_run::PerceptionKind;
 use riskmerge_run::RunSpec;
 use riskmerge_run::source::{GroundTruth, PerceptionSource};
-use riskmerge_sim_bridge::TrafficBackend;
+use riskmerge_sim_bridge::scene::{RiskView, SceneInput, decimation, moving_markers, road_markers};
+use riskmerge_sim_bridge::{EGO_ID, TrafficBackend};
 use riskmerge_sim_bridge::{Localization, SensorSuite};
 
 use crate::params::Setup;
@@ -32,6 +34,52 @@ pub struct Outputs {
     pub tf: RosPublisher<TFMessage>,
     pub tf_static: RosPublisher<TFMessage>,
     pub localization: Localization,
+    /// `/scene/road` (once, transient local) and `/scene/markers`.
+    pub scene: SceneOutputs,
+}
+
+/// The scene markers (`riskmerge_sim_bridge::scene`): output only, nothing reads them back.
+pub struct SceneOutputs {
+    pub road: RosPublisher<MarkerArray>,
+    pub markers: RosPublisher<MarkerArray>,
+    /// `/scene/markers` every this many steps (`scene.rate_hz`).
+    pub every: u64,
+}
+
+/// The AV's newest risk messages (by stamp), for the text above it in the scene.
+#[derive(Default)]
+pub struct LatestRisk {
+    pub merge: Option<MergeRisk>,
+    pub lane_change: Option<LaneChangeRisk>,
+}
+
+impl LatestRisk {
+    /// Keeps `m` if it is newer (by stamp) than the one kept.
+    pub fn merge(&mut self, m: MergeRisk) {
+        if self.merge.as_ref().is_none_or(|k| {
+            riskmerge_msgs::time::to_nanos(&k.header.stamp)
+                <= riskmerge_msgs::time::to_nanos(&m.header.stamp)
+        }) {
+            self.merge = Some(m);
+        }
+    }
+
+    /// Keeps `m` if it is newer (by stamp) than the one kept.
+    pub fn lane_change(&mut self, m: LaneChangeRisk) {
+        if self.lane_change.as_ref().is_none_or(|k| {
+            riskmerge_msgs::time::to_nanos(&k.header.stamp)
+                <= riskmerge_msgs::time::to_nanos(&m.header.stamp)
+        }) {
+            self.lane_change = Some(m);
+        }
+    }
+
+    fn view(&self) -> RiskView<'_> {
+        RiskView {
+            merge: self.merge.as_ref(),
+            lane_change: self.lane_change.as_ref(),
+        }
+    }
 }
 
 pub struct SensorOutputs {
@@ -52,6 +100,8 @@ pub struct StepMessages {
     pub gps: Option<NavSatFix>,
     pub odometry: Option<Odometry>,
     pub tf: Option<TFMessage>,
+    /// `/scene/markers` of this step (every `scene.every` steps).
+    pub scene: Option<MarkerArray>,
 }
 
 fn traffic_state(sim: &dyn TrafficBackend, step: u64, header: &Header) -> TrafficState {
@@ -113,13 +163,32 @@ impl Outputs {
             tf_static: node.publisher(topics::TF_STATIC, topics::tf_static())?,
             localization: Localization::new(&setup.sensors, sensors.is_none()),
             sensors,
+            scene: SceneOutputs {
+                road: node.publisher(topics::SCENE_ROAD, topics::scene_road())?,
+                markers: node.publisher(topics::SCENE_MARKERS, topics::scene())?,
+                every: decimation(setup.run.scene.rate_hz, setup.sim.dt)
+                    .map_err(|e| NodeError::Config(e.to_string()))?,
+            },
         })
     }
 
-    /// Publishes `/tf_static` (transient local: once, late joiners get it), stamped `t`.
-    pub fn publish_static(&self, t: f64) -> Result<(), NodeError> {
+    /// Publishes `/tf_static` and `/scene/road` (transient local: once, late joiners get
+    /// them), stamped `t`.
+    pub fn publish_static(&self, sim: &dyn TrafficBackend, t: f64) -> Result<(), NodeError> {
         self.tf_static
             .publish(self.localization.static_transforms(t))?;
+        let road =
+            road_markers(sim.road(), &from_sec(t)).map_err(|e| NodeError::Config(e.to_string()))?;
+        self.scene.road.publish(road)?;
+        Ok(())
+    }
+
+    /// Publishes the step's `/scene/markers`, if it has them (once per step: resends of a
+    /// step's pipeline messages do not repeat it).
+    pub fn publish_scene(&self, m: &StepMessages) -> Result<(), NodeError> {
+        if let Some(s) = &m.scene {
+            self.scene.markers.publish(s.clone())?;
+        }
         Ok(())
     }
 
@@ -129,6 +198,7 @@ impl Outputs {
         sim: &dyn TrafficBackend,
         step: u64,
         source: &mut GroundTruth,
+        risk: &LatestRisk,
     ) -> Result<StepMessages, NodeError> {
         let stamp = from_sec(sim.time());
         let header = Header {
@@ -166,6 +236,27 @@ impl Outputs {
             m.radars = frame.radars;
             m.gps = frame.gps;
             m.odometry = frame.odometry;
+        }
+        if step % self.scene.every == 0 {
+            // The AV's ground-truth lead and lag in its target lane.
+            let target = sim.mission().target_lane;
+            let (lead, lag) = match sim.ego() {
+                Some(_) => (
+                    sim.leader(EGO_ID, target).map(|n| n.id),
+                    sim.follower(EGO_ID, target).map(|n| n.id),
+                ),
+                None => (None, None),
+            };
+            let input = SceneInput {
+                stamp: &stamp,
+                vehicles: &vehicles,
+                lead,
+                lag,
+                risk: risk.view(),
+            };
+            m.scene = Some(
+                moving_markers(&input).map_err(|e| NodeError::Run(format!("step {step}: {e}")))?,
+            );
         }
         Ok(m)
     }

@@ -52,6 +52,8 @@ pub fn wait_for_peers(
             (resolve(riskmerge_ros::clock::CLOCK_TOPIC)?, 1),
             (resolve(topics::TF)?, 1),
             (resolve(topics::TF_STATIC)?, 1),
+            (resolve(topics::SCENE_ROAD)?, 1),
+            (resolve(topics::SCENE_MARKERS)?, 1),
         ];
         match perception {
             PerceptionKind::GroundTruth => {
