@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # Regenerates bags/samples/: one short merge per traffic condition (uncongested,
-# near-congested, congested), each run with launch-scripts/merge.sh in lockstep mode (so the
-# message payloads are the same on every run of this script for the same code and
-# parameters, /rosout and /diagnostics aside) with every topic recorded, plus
-# bags/samples/README.md describing them (command, outcome, topics, types, counts, size).
-# Fails if a run does not complete or a bag exceeds 2 MB; a run whose recorder missed
-# samples (DDS sequence gaps) is repeated, up to 3 tries.
+# near-congested, congested, with launch-scripts/merge.sh) and one lane change
+# (launch-scripts/lane_change.sh), each a sensors-mode run (raw sensors, the perception node)
+# in lockstep mode (so the message payloads are the same on every run of this script for the
+# same code and parameters, /rosout and /diagnostics aside) with every topic recorded — the
+# sensors, the pipeline, the frames and the scene markers — plus bags/samples/README.md
+# describing them (command, outcome, topics, types, counts, size).
+# Fails if a run does not complete or a bag exceeds 3 MB (a sensors-mode congested merge with
+# every topic is about 2.5 MB: 1.5 MB of it the ground truth of ~240 vehicles at 50 Hz, 0.4 MB
+# the raw sensors, 0.15 MB the scene markers at 10 Hz); a run whose recorder missed samples
+# (DDS sequence gaps) is repeated, up to 3 tries.
 #
 # Usage: launch-scripts/make_sample_bags.sh [--no-build] [--seed N]
 # Environment: CARGO_TARGET_DIR / RISKMERGE_BIN_DIR as for merge.sh; ROS_DOMAIN_ID (default
@@ -16,12 +20,12 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out="$root/bags/samples"
 seed=1 build=1
-max_bytes=$((2 * 1024 * 1024))
+max_bytes=$((3 * 1024 * 1024))
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) build=0; shift ;;
     --seed) [ $# -ge 2 ] || { echo "--seed needs a value" >&2; exit 2; }; seed=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "unknown option $1" >&2; exit 2 ;;
   esac
 done
@@ -38,56 +42,64 @@ if [ "$build" = 1 ]; then
 fi
 [ -x "$bin/riskmerge" ] || { echo "missing $bin/riskmerge" >&2; exit 2; }
 
-# The runs: the experiments' default warm-up (120 s) and a 60 s cap on the merge itself.
-run_args=(--clock lockstep --strategy risk --seed "$seed" --warm-up 120 --duration 60)
+# The runs: sensors mode, the experiments' default warm-up (120 s) and a 60 s cap on the
+# maneuver itself. Each: bag name, launcher, condition.
+run_args=(--perception sensors --clock lockstep --strategy risk --seed "$seed" --warm-up 120
+          --duration 60)
+runs=("merge_uncongested merge.sh uncongested" "merge_near_congested merge.sh near-congested"
+      "merge_congested merge.sh congested" "lane_change lane_change.sh near-congested")
 logs=$(mktemp -d "${TMPDIR:-/tmp}/riskmerge_samples.XXXXXX")
 mkdir -p "$out"
 k=0
-for c in uncongested near-congested congested; do
-  name="merge_${c//-/_}"
+for run in "${runs[@]}"; do
+  read -r name launcher c <<<"$run"
   export ROS_DOMAIN_ID=$((domain0 + k)); k=$((k + 1))
   # A recorder starved of CPU on a loaded machine can miss samples (it logs them as DDS
   # sequence gaps); a sample bag must be complete, so such a run is repeated (3 tries).
   for try in 1 2 3; do
     rm -rf "${out:?}/$name" "$logs/$name"
     echo "recording $name (try $try) ..."
-    "$root/launch-scripts/merge.sh" --no-build --condition "$c" "${run_args[@]}" \
+    "$root/launch-scripts/$launcher" --no-build --condition "$c" "${run_args[@]}" \
       --bag-dir "$out" --bag-name "$name" --log-dir "$logs/$name" >"$logs/$name.out" 2>&1 \
-      || { echo "merge.sh failed for $c (logs: $logs/$name)" >&2; cat "$logs/$name.out" >&2; exit 1; }
+      || { echo "$launcher failed for $name (logs: $logs/$name)" >&2; cat "$logs/$name.out" >&2; exit 1; }
+    echo "$launcher" >"$logs/$name.launcher"; echo "$c" >"$logs/$name.condition"
     python3 -c 'import json, sys; sys.exit(json.loads(open(sys.argv[1]).read().splitlines()[-1])["gaps"] != 0)' \
       "$logs/$name/recorder.out" && break
     echo "  the recorder missed samples (see $logs/$name/recorder.log)" >&2
-    [ "$try" = 3 ] && { echo "$c: no complete recording in 3 tries" >&2; exit 1; }
+    [ "$try" = 3 ] && { echo "$name: no complete recording in 3 tries" >&2; exit 1; }
   done
   grep '^summary: ' "$logs/$name.out" | tail -n 1 | cut -c 10- >"$logs/$name.summary.json"
   grep -q '"completed_run":true' "$logs/$name.summary.json" \
-    || { echo "$c: the run did not complete (logs: $logs/$name)" >&2; exit 1; }
+    || { echo "$name: the run did not complete (logs: $logs/$name)" >&2; exit 1; }
   "$bin/riskmerge" bag info --json "$out/$name" >"$logs/$name.info.json"
   bytes=$(du -sb "$out/$name" | cut -f1)
   if [ "$bytes" -gt "$max_bytes" ]; then
-    echo "$out/$name is $bytes bytes, over the 2 MB limit of a sample bag" >&2; exit 1
+    echo "$out/$name is $bytes bytes, over the 3 MB limit of a sample bag" >&2; exit 1
   fi
   "$bin/riskmerge" bag rerisk "$out/$name" | tail -n 1 >"$logs/$name.rerisk.json"
   tail -n 1 "$logs/$name/recorder.out" >"$logs/$name.recorder.json"
 done
 
 # README.md from the runs' summaries, `bag info` and `bag rerisk` (standard-library Python).
-python3 - "$out" "$logs" "$seed" "${run_args[*]}" <<'PY'
+python3 - "$out" "$logs" "$seed" "${run_args[*]}" "${runs[@]}" <<'PY'
 import json, sys
 from pathlib import Path
 
 out, logs, seed, args = Path(sys.argv[1]), Path(sys.argv[2]), sys.argv[3], sys.argv[4]
-conditions = ['uncongested', 'near-congested', 'congested']
+runs = [r.split() for r in sys.argv[5:]]
 lines = [
-    '# Sample bags: one merge per traffic condition',
+    '# Sample bags: one merge per traffic condition and a lane change, with raw sensors',
     '',
     'Generated by `launch-scripts/make_sample_bags.sh` (do not edit by hand; re-run the script',
     'after changing the suite). Each bag is one run of the whole node suite, every node its own',
-    'process, in lockstep mode, with the `recorder` recording every topic (rosbag2 directory:',
-    '`metadata.yaml` + one zstd-chunked MCAP file, log times in sim time). Lockstep makes the',
-    'message payloads the same on every regeneration, except `/rosout` and `/diagnostics`',
-    '(wall-clock stamps); log times (the last `/clock` the recorder had received) may differ by',
-    'a step and publish times (DDS source timestamps) are wall clock.',
+    'process, in lockstep mode, with simulated sensors (`--perception sensors`: sim_bridge',
+    'publishes the raw sensors, the perception node turns them into `Surroundings`) and the',
+    '`recorder` recording every topic (rosbag2 directory: `metadata.yaml` + one zstd-chunked',
+    'MCAP file, log times in sim time). Lockstep makes the message payloads the same on every',
+    'regeneration, except `/rosout` and `/diagnostics` (wall-clock stamps); log times (the last',
+    '`/clock` the recorder had received) may differ by a step and publish times (DDS source',
+    'timestamps) are wall clock. (The text of `/scene/markers` shows the newest `/risk/*`',
+    'sim_bridge had received, in lockstep the previous step\'s.)',
     '',
     'Use them with:',
     '',
@@ -98,32 +110,39 @@ lines = [
     '  recorded perception and list where its posteriors differ (a regression check);',
     '- `riskmerge bag export bags/samples/merge_congested --topic /risk/merge`;',
     '- Foxglove: open the directory\'s `.mcap` and import the layout',
-    '  `config/foxglove/riskmerge_layout.json` (posteriors, gaps, FSM state, speeds);',
-    '- RViz or Foxglove\'s 3D panel: `/tf` (`map` -> `odom` -> `base_link`), `/tf_static`',
-    '  (`base_link` -> the sensor frames) and `/odom` (`nav_msgs/Odometry`) place the AV and',
-    '  its sensors.',
+    '  `config/foxglove/riskmerge_layout.json`: a 3D panel following the AV (`base_link`) with',
+    '  the scene (`/scene/road`: lanes, lines, merge area; `/scene/markers`: every vehicle, the',
+    '  AV, its ground-truth lead and lag, its risk as text) beside the plots (posteriors, gaps,',
+    '  FSM state, speeds);',
+    '- RViz: a MarkerArray display per `/scene/*` topic, fixed frame `map`; `/tf` (`map` ->',
+    '  `odom` -> `base_link`), `/tf_static` (`base_link` -> the sensor frames) and `/odom`',
+    '  (`nav_msgs/Odometry`) place the AV and its sensors.',
     '',
 ]
-for c in conditions:
-    name = 'merge_' + c.replace('-', '_')
+for name, launcher, c in runs:
     s = json.loads((logs / f'{name}.summary.json').read_text())
     info = json.loads((logs / f'{name}.info.json').read_text())
     rerisk = json.loads((logs / f'{name}.rerisk.json').read_text())
     rec = json.loads((logs / f'{name}.recorder.json').read_text())
     size = sum(p.stat().st_size for p in (out / name).iterdir())
     run = s['run']
+    what = 'lane change' if launcher == 'lane_change.sh' else 'merge'
+    counts = {t['topic']: t['count'] for t in info['topics']}
+    scene = counts.get('/scene/markers', 0)
     lines += [
-        f'## `{name}/` — {c}',
+        f'## `{name}/` — {what}, {c}',
         '',
-        f'Command: `launch-scripts/merge.sh --condition {c} {args} --bag-dir bags/samples '
+        f'Command: `launch-scripts/{launcher} --condition {c} {args} --bag-dir bags/samples '
         f'--bag-name {name}`',
         '',
         f'- outcome: {s["outcome"]}; {s["steps"]} steps, {s["sim_time_s"]:.2f} s of sim time '
-        f'after the warm-up; collisions {run["collisions"]}; minimum lead-gap margin '
-        f'{run["min_lead_gap_margin_m"]:.2f} m',
+        f'after the warm-up; collisions {run["collisions"]}'
+        + (f'; minimum lead-gap margin {run["min_lead_gap_margin_m"]:.2f} m'
+           if run.get('min_lead_gap_margin_m') is not None else ''),
         f'- bag: {info["message_count"]} messages on {len(info["topics"])} topics, '
         f'{info["duration_ns"] / 1e9:.2f} s (sim time {info["start_ns"] / 1e9:.2f} s to '
-        f'{info["end_ns"] / 1e9:.2f} s), {size / 1e6:.2f} MB',
+        f'{info["end_ns"] / 1e9:.2f} s), {size / 1e6:.2f} MB; `/scene/markers` '
+        f'{scene / max(info["duration_ns"] / 1e9, 1e-9):.1f} Hz',
         f'- recorder: {rec["gaps"]} message(s) lost in DDS sequence gaps',
         f'- `bag rerisk`: {rerisk["compared"]} MergeRisk compared, {rerisk["differing"]} '
         f'differing, {rerisk["unmatched"]} unmatched',
@@ -135,5 +154,5 @@ for c in conditions:
     lines.append('')
 (out / 'README.md').write_text('\n'.join(lines))
 PY
-du -sh "$out"/merge_*
+du -sh "$out"/*/
 echo "wrote $out/README.md (logs: $logs)"

@@ -21,7 +21,7 @@
   difference; a real-time 50 Hz run and a raw-sensor run are recorded with nothing lost;
   so is a real-time sensors-mode run beside a second publisher adding at least the suite's
   own message rate, on a machine loaded with two busy processes per core.
-- bags/samples/: each sample bag is <= 2 MB, complete, described by its README, and the risk
+- bags/samples/: each sample bag is <= 3 MB, complete, described by its README, and the risk
   model still reproduces its posteriors (`bag rerisk`).
 
 Binaries are looked up in $RISKMERGE_BIN_DIR, then $CARGO_TARGET_DIR/debug, then
@@ -770,19 +770,24 @@ def test_sensor_perception_run_records_every_topic_from_its_first_sample(tmp_pat
 # risk model.
 
 SAMPLES = REPO / 'bags' / 'samples'
-SAMPLE_NAMES = ['merge_uncongested', 'merge_near_congested', 'merge_congested']
+SAMPLE_NAMES = ['merge_uncongested', 'merge_near_congested', 'merge_congested', 'lane_change']
 
 
 @pytest.mark.parametrize('name', SAMPLE_NAMES)
 def test_sample_bag_is_small_complete_and_rerisk_clean(name: str) -> None:
+    """Sensors-mode runs (issue 20 item 2): every topic, the raw sensors and the scene
+    included (risk_assessment writes /risk/merge every step in the lane change too)."""
     bag = SAMPLES / name
     regen = 'regenerate with launch-scripts/make_sample_bags.sh'
     assert (bag / 'metadata.yaml').is_file(), f'{bag} missing; {regen}'
     size = sum(p.stat().st_size for p in bag.iterdir())
-    assert size <= 2 * 1024 * 1024, (name, size)
+    assert size <= 3 * 1024 * 1024, (name, size)
     counts = dict(check_with_rosbags(bag))
     for topic in PER_STEP:
         assert counts[topic] > 300, (topic, counts)
+    for topic in SENSOR_TOPICS + ['/scene/markers']:
+        assert counts[topic] > 50, (topic, counts)
+    assert counts['/scene/road'] == 1 and counts['/tf_static'] == 1
     assert counts['/sim/events'] == 2
     readme = (SAMPLES / 'README.md').read_text()
     section = readme.split(f'## `{name}/`', 1)[1].split('\n## ', 1)[0]

@@ -22,8 +22,8 @@ ground truth, /sim/ground_truth:
   configured standard deviations (sample statistics), with those variances in the
   covariance, linear.y unmeasured (1e6); perception, which takes the ego speed and yaw rate
   from it, never reports it stale;
-- the committed sample bags (ground-truth runs, launch-scripts/make_sample_bags.sh) hold the
-  same frames, an identity map -> odom and the exact /odom (the true speed, variances 0).
+- the committed sample bags (sensors-mode runs, launch-scripts/make_sample_bags.sh) hold the
+  same frames, an identity map -> odom and the wheel odometry's /odom.
 
 Domain: $RISKMERGE_FRAMES_DOMAIN, else 20 + pid % 40.
 """
@@ -309,9 +309,10 @@ def test_perception_reads_the_odometry(run: dict[str, Any]) -> None:
 
 
 @pytest.mark.parametrize("name", bags.SAMPLE_NAMES)
-def test_sample_bags_hold_the_frames_and_the_exact_odometry(name: str) -> None:
-    """The committed sample bags (ground-truth perception): identity map -> odom, the ground
-    truth pose, the static frames once, and /odom with the true speed and variances 0."""
+def test_sample_bags_hold_the_frames_and_the_wheel_odometry(name: str) -> None:
+    """The committed sample bags (sensors-mode runs): identity map -> odom, the ground truth
+    pose, the static frames once, and /odom every step with the pose of /tf and the wheel
+    odometry's twist (the configured variances, errors of the configured size)."""
     bag = bags.SAMPLES / name
     decoded = bags.decode_with_mcap_ros2(bags.mcap_file(bag))
     topics = bag_info(bag)
@@ -320,8 +321,12 @@ def test_sample_bags_hold_the_frames_and_the_exact_odometry(name: str) -> None:
     assert check_tf_against_truth(decoded, (0.0, 0.0, 0.0)) > 300
     dv, dw, msgs = check_odom(decoded)
     assert len(msgs) == topics["/tf"]["count"] == topics["/sim/ground_truth"]["count"]
-    assert max(abs(e) for e in dv) == 0.0
-    assert max(abs(e) for e in dw) < 1e-9
+    sv, sw = SENSORS["odometry"]["speed_sd_mps"], SENSORS["odometry"]["yaw_rate_sd_radps"]
     for o in msgs:
         c = list(o.twist.covariance)
-        assert c[7] == 1e6 and sum(1 for v in c if v != 0.0) == 1
+        assert math.isclose(c[0], sv * sv, rel_tol=1e-12) and c[7] == 1e6
+        assert math.isclose(c[35], sw * sw, rel_tol=1e-12)
+        assert sum(1 for v in c if v != 0.0) == 3
+    # Noise of the configured size (a sample of ~500 steps: within 25 %).
+    for errs, sd in ((dv, sv), (dw, sw)):
+        assert 0.75 * sd < float(np.std(errs)) < 1.25 * sd, (name, np.std(errs), sd)
