@@ -523,7 +523,8 @@ mod tests {
             assert_eq!((d[0].points[2].x, d[0].points[3].x), (12.0, 15.0));
             assert_eq!(d[0].points.len(), 2 * (road.length / 12.0).ceil() as usize);
         }
-        // Lane 1's right edge (y = w/2): solid to the merge area, dashed along it, solid after.
+        // Lane 1's right edge (y = w/2): solid to the merge area, dashed along it, solid after
+        // (the shipped map: merge area 600-725 m, road 1400 m).
         let r = along_y(0.5 * w);
         let kinds: Vec<(i32, f64, f64)> = r
             .iter()
@@ -533,7 +534,8 @@ mod tests {
             kinds,
             vec![
                 (Marker::LINE_STRIP, 0.0, m.merge_start_x),
-                (Marker::LINE_LIST, m.merge_start_x, m.merge_end_x),
+                // Dashes from 600 m every 12 m: the last starts at 720 m, ends at 723 m.
+                (Marker::LINE_LIST, 600.0, 723.0),
                 (Marker::LINE_STRIP, m.merge_end_x, road.length),
             ]
         );
