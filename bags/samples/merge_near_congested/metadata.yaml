@@ -5,7 +5,7 @@ rosbag2_bagfile_information:
     nanoseconds: 10360000000
   starting_time:
     nanoseconds_since_epoch: 120000000000
-  message_count: 5694
+  message_count: 5695
   topics_with_message_count:
     - topic_metadata:
         name: "/diagnostics"
@@ -13,21 +13,7 @@ rosbag2_bagfile_information:
         serialization_format: cdr
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
         type_description_hash: "RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e"
-      message_count: 71
-    - topic_metadata:
-        name: "/control/command"
-        type: "ackermann_msgs/msg/AckermannDriveStamped"
-        serialization_format: cdr
-        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_48ca7612a08d3bb72744fd98b71b7cf2ea24c6ad50fa4e1aa0bbad963c90d8cf"
-      message_count: 519
-    - topic_metadata:
-        name: "/perception/surroundings"
-        type: "riskmerge_msgs/msg/Surroundings"
-        serialization_format: cdr
-        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_97509356769b3a66ba1423cc4728942ef3a610716f57b2fec086e51dd7a30fcc"
-      message_count: 519
+      message_count: 72
     - topic_metadata:
         name: "/planner/events"
         type: "riskmerge_msgs/msg/ManeuverEvent"
@@ -35,13 +21,6 @@ rosbag2_bagfile_information:
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
         type_description_hash: "RIHS01_fd4d0345b276a3a09c748c3f2083e64fc9133e9bad112c56f6851f2c58ed5db9"
       message_count: 4
-    - topic_metadata:
-        name: "/planner/state"
-        type: "riskmerge_msgs/msg/PlannerState"
-        serialization_format: cdr
-        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_bc77b5fae6084522095fc8d02d6e43c5298e416f937f281fd02607963f8bf0ac"
-      message_count: 519
     - topic_metadata:
         name: "/risk/lane_change"
         type: "riskmerge_msgs/msg/LaneChangeRisk"
@@ -71,26 +50,26 @@ rosbag2_bagfile_information:
         type_description_hash: "RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564"
       message_count: 519
     - topic_metadata:
-        name: "/odom"
-        type: "nav_msgs/msg/Odometry"
+        name: "/control/command"
+        type: "ackermann_msgs/msg/AckermannDriveStamped"
         serialization_format: cdr
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0"
+        type_description_hash: "RIHS01_48ca7612a08d3bb72744fd98b71b7cf2ea24c6ad50fa4e1aa0bbad963c90d8cf"
       message_count: 519
     - topic_metadata:
-        name: "/scene/markers"
-        type: "visualization_msgs/msg/MarkerArray"
+        name: "/perception/surroundings"
+        type: "riskmerge_msgs/msg/Surroundings"
         serialization_format: cdr
         offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf"
-      message_count: 104
+        type_description_hash: "RIHS01_97509356769b3a66ba1423cc4728942ef3a610716f57b2fec086e51dd7a30fcc"
+      message_count: 519
     - topic_metadata:
-        name: "/scene/road"
-        type: "visualization_msgs/msg/MarkerArray"
+        name: "/planner/state"
+        type: "riskmerge_msgs/msg/PlannerState"
         serialization_format: cdr
-        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
-        type_description_hash: "RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf"
-      message_count: 1
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_bc77b5fae6084522095fc8d02d6e43c5298e416f937f281fd02607963f8bf0ac"
+      message_count: 519
     - topic_metadata:
         name: "/sensors/camera_left/lane_marking"
         type: "riskmerge_msgs/msg/LaneMarking"
@@ -155,6 +134,27 @@ rosbag2_bagfile_information:
         type_description_hash: "RIHS01_49ef5612f4e76b11aba81c6f41acbf79dc15f6d2f3d065c92a7d9969a56959b3"
       message_count: 519
     - topic_metadata:
+        name: "/odom"
+        type: "nav_msgs/msg/Odometry"
+        serialization_format: cdr
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0"
+      message_count: 519
+    - topic_metadata:
+        name: "/scene/markers"
+        type: "visualization_msgs/msg/MarkerArray"
+        serialization_format: cdr
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 2\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf"
+      message_count: 104
+    - topic_metadata:
+        name: "/scene/road"
+        type: "visualization_msgs/msg/MarkerArray"
+        serialization_format: cdr
+        offered_qos_profiles: "- history: 3\n  depth: 0\n  reliability: 1\n  durability: 1\n  deadline:\n    sec: 9223372036\n    nsec: 854775807\n  lifespan:\n    sec: 9223372036\n    nsec: 854775807\n  liveliness: 1\n  liveliness_lease_duration:\n    sec: 9223372036\n    nsec: 854775807\n  avoid_ros_namespace_conventions: false\n"
+        type_description_hash: "RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf"
+      message_count: 1
+    - topic_metadata:
         name: "/tf"
         type: "tf2_msgs/msg/TFMessage"
         serialization_format: cdr
@@ -178,6 +178,6 @@ rosbag2_bagfile_information:
         nanoseconds_since_epoch: 120000000000
       duration:
         nanoseconds: 10360000000
-      message_count: 5694
+      message_count: 5695
   custom_data: ~
   ros_distro: jazzy
