@@ -237,7 +237,7 @@ impl Outputs {
             m.gps = frame.gps;
             m.odometry = frame.odometry;
         }
-        if step % self.scene.every == 0 {
+        if step.is_multiple_of(self.scene.every) {
             // The AV's ground-truth lead and lag in its target lane.
             let target = sim.mission().target_lane;
             let (lead, lag) = match sim.ego() {
