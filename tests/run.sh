@@ -42,4 +42,4 @@ rm -rf "$soak_dir"
 
 step "pytest tests/python"
 RISKMERGE_BIN_DIR="$target_dir/debug" \
-  .venv/bin/python -m pytest -q tests/python
+  .venv/bin/python -m pytest -q --durations=20 tests/python

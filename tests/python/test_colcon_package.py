@@ -452,7 +452,7 @@ def test_launch_ros_form_equals_executable_form(case, installed: dict, ament_ind
     (tmp_path / 'exec').mkdir()
     want = executable_form(case, tmp_path / 'exec', ros2_launch)
     assert {'sim_bridge', 'risk_assessment', 'planner', 'controller'} <= set(want), want
-    assert ('perception' in want) == (args.get('perception') == 'sensors')
+    assert ('perception' in want) == (args.get('perception', 'sensors') == 'sensors')
     assert ('recorder' in want) == (args.get('record', 'true') == 'true')
 
     for distro in DISTROS:

@@ -63,8 +63,11 @@ _PLANNER = suite.shipped_params("planner.param.yaml", "planner")
 FRESH_S = _PLANNER["freshness_cycles"] * _PLANNER["input_period_s"]
 SAFE_DECEL = suite.shipped_params("controller.param.yaml", "controller")["fail_safe"]["safe_decel_mps2"]
 WARM_UP_S = 20.0
-RUN = ["--clock", "realtime", "--condition", "congested", "--seed", "3",
-       "--warm-up", str(WARM_UP_S), "--duration", "30", "--timeout", "240"]
+# Ground truth unless a test asks for the sensors (a later --perception overrides): the faults
+# here are the nodes' and the transport's, and this scenario (the merge of congested seed 3)
+# was chosen with the exact surroundings; merge.sh's default is now the sensors.
+RUN = ["--perception", "ground-truth", "--clock", "realtime", "--condition", "congested",
+       "--seed", "3", "--warm-up", str(WARM_UP_S), "--duration", "30", "--timeout", "240"]
 OK, ERROR = 0, 2
 
 

@@ -74,7 +74,9 @@ def test_risk_node_in_its_own_namespace_over_veth(netns: str):
     e["ROS_STATIC_PEERS"] = NS_IP
     e["RISKMERGE_WRAP_risk_assessment"] = f"ip netns exec {netns} env ROS_STATIC_PEERS={HOST_IP}"
     e["RUST_LOG"] = "warn,rustdds::discovery::discovery_db=info"
+    # Ground truth, as the in-process reference (nodes.in_process) runs.
     p = subprocess.run([str(nodes.MERGE), "--no-build", "--no-record", "--clock", "lockstep",
+                        "--perception", "ground-truth",
                         "--warm-up", "20", "--duration", "40", "--seed", str(seed),
                         "--condition", condition, "--strategy", strategy],
                        env=e, capture_output=True, text=True, timeout=600,

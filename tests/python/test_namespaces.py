@@ -40,7 +40,9 @@ def start(ns: str, tmp_path: Path) -> subprocess.Popen:
     condition, strategy, seed = RUNS[ns]
     name = ns.strip("/")
     return subprocess.Popen(
-        [str(MERGE), "--no-build", "--clock", "lockstep", "--namespace", ns,
+        # Ground truth, as the in-process reference (suite.in_process) runs.
+        [str(MERGE), "--no-build", "--clock", "lockstep", "--perception", "ground-truth",
+         "--namespace", ns,
          "--warm-up", "20", "--duration", "40", "--seed", str(seed), "--condition", condition,
          "--strategy", strategy, "--bag-dir", str(tmp_path), "--bag-name", name,
          "--bag-form", "file", "--log-dir", str(tmp_path / f"{name}.logs")],

@@ -119,8 +119,9 @@ def edie_flow(states: list[object], a: float, b: float) -> tuple[float, float]:
 def test_merge_over_sumo_traffic_flow_collisions_bag_cleanup(tmp_path: Path):
     logs = tmp_path / "logs"
     p = subprocess.run(
+        # Ground truth, as the in-process reference below (and the SUMO experiments) run.
         [str(MERGE), "--no-build", "--backend", "sumo", "--clock", "lockstep",
-         "--condition", "near-congested", "--strategy", "risk", "--seed", "2",
+         "--perception", "ground-truth", "--condition", "near-congested", "--strategy", "risk", "--seed", "2",
          "--warm-up", "60", "--duration", "40", "--timeout", "300",
          "--bag-dir", str(tmp_path), "--bag-name", "sumo_merge", "--bag-form", "file",
          "--log-dir", str(logs)],
