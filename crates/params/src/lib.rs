@@ -40,6 +40,7 @@ pub mod doc;
 mod error;
 mod file;
 mod rosargs;
+mod scope;
 mod ser;
 mod set;
 mod validate;
@@ -52,6 +53,7 @@ pub use config::{
 pub use error::ParamError;
 pub use file::{NodeEntry, ParamFile, node_pattern_matches};
 pub use rosargs::{LogLevel, ParamOverride, ParamSource, Remap, RosArgs};
+pub use scope::Scope;
 pub use ser::to_param_yaml;
 pub use set::{Param, ParamSet};
 pub use validate::{Allowed, Checker, Noted, Range, Violation};

@@ -17,32 +17,8 @@ pub const MESSAGE_ENCODING: &str = "cdr";
 /// Schema encoding of every channel: ROS 2 `.msg` text with dependency blocks.
 pub const SCHEMA_ENCODING: &str = "ros2msg";
 
-/// Where a live view runs: its namespace and its clock topic (`/clock` as remapped).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Scope {
-    /// The node's namespace (`/` or `/av1`).
-    pub namespace: String,
-    /// The resolved `/clock` (`/clock`, or `/av1/clock` when remapped).
-    pub clock_topic: String,
-}
-
-impl Scope {
-    /// The root namespace, `/clock`.
-    pub fn root() -> Self {
-        Scope {
-            namespace: "/".to_owned(),
-            clock_topic: "/clock".to_owned(),
-        }
-    }
-
-    /// Whether `topic` lies in this namespace (every topic does in the root namespace).
-    pub fn contains(&self, topic: &str) -> bool {
-        self.namespace == "/"
-            || topic
-                .strip_prefix(self.namespace.as_str())
-                .is_some_and(|rest| rest.starts_with('/'))
-    }
-}
+/// Where the live view runs: its namespace and its clock topic (`/clock` as remapped).
+pub use riskmerge_params::Scope;
 
 /// Whether `config` serves `topic` in `scope`: not excluded; the clock always (it times the
 /// samples); with `serve_all`, every topic of the namespace (another suite on the domain

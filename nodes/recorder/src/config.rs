@@ -57,23 +57,7 @@ pub struct RecorderConfig {
 }
 
 /// Where a recorder runs: its namespace and its clock topic (`/clock` as remapped).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Scope {
-    /// The node's namespace (`/` or `/av1`).
-    pub namespace: String,
-    /// The resolved `/clock` (`/clock`, or `/av1/clock` when remapped).
-    pub clock_topic: String,
-}
-
-impl Scope {
-    /// The root namespace, `/clock`.
-    pub fn root() -> Self {
-        Scope {
-            namespace: "/".to_owned(),
-            clock_topic: "/clock".to_owned(),
-        }
-    }
-}
+pub use riskmerge_params::Scope;
 
 /// Name of the defaults layer in messages.
 pub const DEFAULTS_NAME: &str = "<defaults of recorder>";
