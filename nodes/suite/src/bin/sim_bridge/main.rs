@@ -80,27 +80,16 @@ struct Inputs {
 /// Takes every waiting risk message into `latest` (bounded, so a flood cannot stall the
 /// step); the scene shows the newest by stamp.
 fn take_risk(inputs: &Inputs, latest: &mut LatestRisk, counters: &mut Counters) {
-    for _ in 0..1000 {
-        match inputs.merge_risk.take() {
-            Ok(Some((m, _))) => latest.merge(m),
-            Ok(None) => break,
-            Err(e) => {
-                counters.malformed += 1;
-                log::debug!("{e}");
-            }
-        }
-    }
-    for _ in 0..1000 {
-        match inputs.lane_change_risk.take() {
-            Ok(Some((m, _))) => latest.lane_change(m),
-            Ok(None) => break,
-            Err(e) => {
-                counters.malformed += 1;
-                log::debug!("{e}");
-            }
-        }
-    }
+    take_each(&inputs.merge_risk, RISK_PER_STEP, counters, |m| {
+        latest.merge(m)
+    });
+    take_each(&inputs.lane_change_risk, RISK_PER_STEP, counters, |m| {
+        latest.lane_change(m)
+    });
 }
+
+/// At most this many risk messages of a topic are taken per step.
+const RISK_PER_STEP: usize = 1000;
 
 /// Takes every waiting sample of `sub` into `into`.
 fn drain<T: serde::de::DeserializeOwned + 'static>(
@@ -108,9 +97,20 @@ fn drain<T: serde::de::DeserializeOwned + 'static>(
     into: &mut Vec<T>,
     counters: &mut Counters,
 ) {
-    loop {
+    take_each(sub, usize::MAX, counters, |m| into.push(m));
+}
+
+/// Hands up to `limit` waiting samples of `sub` to `each`; a sample that does not decode is
+/// counted as malformed (and logged at debug level).
+fn take_each<T: serde::de::DeserializeOwned + 'static>(
+    sub: &RosSubscription<T>,
+    limit: usize,
+    counters: &mut Counters,
+    mut each: impl FnMut(T),
+) {
+    for _ in 0..limit {
         match sub.take() {
-            Ok(Some((m, _))) => into.push(m),
+            Ok(Some((m, _))) => each(m),
             Ok(None) => return,
             Err(e) => {
                 counters.malformed += 1;
@@ -186,7 +186,6 @@ fn run(
     };
     // The progress line and the scene's text read the same subscriptions (Inputs).
     let mut progress = Progress::new(run.progress_s);
-    let mut risk_view = RiskView::None;
     let mut latest_risk = LatestRisk::default();
     let diag_in = node.subscription::<DiagnosticArray>(
         riskmerge_ros::diagnostics::DIAGNOSTICS_TOPIC,
@@ -329,18 +328,11 @@ fn run(
         monitor.sample(sim.as_ref(), step);
         if progress.due(now) {
             // The scenario's risk message: the newest read (take_risk, every step).
-            match spec.kind {
-                ScenarioKind::Merge => {
-                    if let Some(m) = &latest_risk.merge {
-                        risk_view = RiskView::from(m);
-                    }
-                }
-                ScenarioKind::LaneChange => {
-                    if let Some(m) = &latest_risk.lane_change {
-                        risk_view = RiskView::from(m);
-                    }
-                }
+            let risk_view = match spec.kind {
+                ScenarioKind::Merge => latest_risk.merge.as_ref().map(RiskView::from),
+                ScenarioKind::LaneChange => latest_risk.lane_change.as_ref().map(RiskView::from),
             }
+            .unwrap_or(RiskView::None);
             // A closed stdout (a reader gone) must not end the run: the line is only shown.
             let _ = writeln!(
                 std::io::stdout().lock(),
